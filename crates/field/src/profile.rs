@@ -1,0 +1,447 @@
+//! Field profiles: every number that describes the world a match is played in.
+//!
+//! A [`Profile`] bundles the field geometry, the robot model, the markers the camera sees
+//! and the match rules. Code reads these values from a profile, never from literals; the
+//! numbers are those of `shared/spec/world.md` (the RoboCup-97 table and the CMUnited-97
+//! robots, plus today's SSL divisions B and A).
+
+use crate::geometry::{Pose, Vec2};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// The named profiles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum FieldProfile {
+    /// The RoboCup-97 small-size field: a table-tennis table with walls (the default).
+    #[serde(rename = "robocup97")]
+    Robocup97,
+    /// SSL division B: 9 x 6 m, no walls on the field line.
+    #[serde(rename = "ssl-b")]
+    SslB,
+    /// SSL division A: 12 x 9 m, no walls on the field line.
+    #[serde(rename = "ssl-a")]
+    SslA,
+}
+
+/// A profile name that is none of [`FieldProfile::NAMES`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown field profile '{0}' (valid: robocup97, ssl-b, ssl-a)")]
+pub struct UnknownProfile(pub String);
+
+impl FieldProfile {
+    pub const ALL: [FieldProfile; 3] = [
+        FieldProfile::Robocup97,
+        FieldProfile::SslB,
+        FieldProfile::SslA,
+    ];
+    pub const NAMES: [&'static str; 3] = ["robocup97", "ssl-b", "ssl-a"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            FieldProfile::Robocup97 => "robocup97",
+            FieldProfile::SslB => "ssl-b",
+            FieldProfile::SslA => "ssl-a",
+        }
+    }
+
+    /// The full set of values for this profile.
+    pub fn profile(self) -> Profile {
+        Profile::of(self)
+    }
+}
+
+impl FromStr for FieldProfile {
+    type Err = UnknownProfile;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        FieldProfile::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| UnknownProfile(s.to_string()))
+    }
+}
+
+impl fmt::Display for FieldProfile {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// What stops the ball at the edge of the playing area.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Boundary {
+    /// Walls on the field line all round (RoboCup-97), with triangular corner pieces whose
+    /// two legs are `corner` mm long: the ball can leave only into a goal.
+    Walls { corner: f64 },
+    /// No wall on the field line; a boundary wall `margin` mm outside it (SSL run-off).
+    /// A ball over the field line is out of play, a referee matter.
+    RunOff { margin: f64 },
+}
+
+/// The playing surface, in millimetres, centred on the origin.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Field {
+    /// Along x, goal line to goal line.
+    pub length: f64,
+    /// Along y, side line to side line.
+    pub width: f64,
+    /// Between the posts.
+    pub goal_width: f64,
+    /// From the goal line to the back of the goal.
+    pub goal_depth: f64,
+    pub boundary: Boundary,
+    pub center_circle_radius: f64,
+    pub line_width: f64,
+    /// The goal (defense) area in front of each goal: depth along x, width along y.
+    pub goal_area_depth: f64,
+    pub goal_area_width: f64,
+}
+
+impl Field {
+    pub fn half_length(&self) -> f64 {
+        self.length / 2.0
+    }
+
+    pub fn half_width(&self) -> f64 {
+        self.width / 2.0
+    }
+
+    /// Centre of the goal line at the end `sign` (+1 or -1) of the x axis.
+    pub fn goal_center(&self, sign: f64) -> Vec2 {
+        Vec2::new(sign * self.half_length(), 0.0)
+    }
+
+    /// True when `p` lies on the field (inside the field lines).
+    pub fn contains(&self, p: Vec2) -> bool {
+        p.x.abs() <= self.half_length() && p.y.abs() <= self.half_width()
+    }
+
+    /// Half extents of the area the simulated walls enclose (excluding the goals).
+    pub fn enclosure_half_extents(&self) -> Vec2 {
+        match self.boundary {
+            Boundary::Walls { .. } => Vec2::new(self.half_length(), self.half_width()),
+            Boundary::RunOff { margin } => {
+                Vec2::new(self.half_length() + margin, self.half_width() + margin)
+            }
+        }
+    }
+}
+
+/// The physical body a robot is built on (paper section 2: three frame sizes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RobotFrame {
+    /// 120 x 120 mm.
+    Base,
+    /// 180 mm long (along the heading) x 100 mm wide: the goalkeeper's frame.
+    Elongated,
+    /// 120 mm long x 150 mm wide.
+    Wide,
+}
+
+impl RobotFrame {
+    /// Extent along the heading, mm.
+    pub fn length(self) -> f64 {
+        match self {
+            RobotFrame::Base => 120.0,
+            RobotFrame::Elongated => 180.0,
+            RobotFrame::Wide => 120.0,
+        }
+    }
+
+    /// Extent across the heading, mm.
+    pub fn width(self) -> f64 {
+        match self {
+            RobotFrame::Base => 120.0,
+            RobotFrame::Elongated => 100.0,
+            RobotFrame::Wide => 150.0,
+        }
+    }
+
+    /// Radius of the circle that encloses the frame.
+    pub fn bounding_radius(self) -> f64 {
+        (self.length().powi(2) + self.width().powi(2)).sqrt() / 2.0
+    }
+}
+
+/// The CMUnited-97 differential-drive robot.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RobotModel {
+    /// Distance between the two wheels, mm.
+    pub wheel_base: f64,
+    /// Top wheel speed, mm/s (from the paper's 30 mm-per-frame association bound).
+    pub top_speed: f64,
+    /// Bound on each wheel speed controller's acceleration, mm/s^2.
+    pub wheel_acceleration: f64,
+    /// kg.
+    pub mass: f64,
+    /// Tyre-to-floor friction coefficient: bounds the force the wheels can push with.
+    pub traction: f64,
+    /// A robot that has heard no command for this long stops, seconds.
+    pub command_timeout: f64,
+}
+
+impl RobotModel {
+    /// Top rotational speed, rad/s: both wheels at top speed in opposite directions.
+    pub fn top_angular_speed(&self) -> f64 {
+        2.0 * self.top_speed / self.wheel_base
+    }
+}
+
+/// The ball and how it rolls on this surface.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BallSpec {
+    pub diameter: f64,
+    /// kg.
+    pub mass: f64,
+    /// Deceleration while rolling, mm/s^2 (a constant-deceleration model, unlike the
+    /// tracker's multiplicative friction, so that the tracker is tested against a model it
+    /// does not share).
+    pub rolling_deceleration: f64,
+    /// Deceleration while sliding after a hit (friction coefficient times g), mm/s^2.
+    pub sliding_deceleration: f64,
+    /// After a hit the ball slides until its speed has dropped to this fraction of the
+    /// speed it was hit to (5/7 for a solid sphere struck at its centre's height).
+    pub rolling_fraction: f64,
+    /// Coefficient of restitution against the walls.
+    pub wall_restitution: f64,
+    /// Coefficient of restitution against a robot's frame.
+    pub robot_restitution: f64,
+}
+
+impl BallSpec {
+    pub fn radius(&self) -> f64 {
+        self.diameter / 2.0
+    }
+}
+
+/// What the overhead camera sees on top of the robots.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Markers {
+    /// The team circle at the robot's centre, mm.
+    pub team_circle_diameter: f64,
+    /// Our robots' pink orientation patch, mm.
+    pub patch_diameter: f64,
+    /// Distance of the patch centre ahead of the robot centre along its heading, mm.
+    pub patch_offset: f64,
+}
+
+/// The match rules the embedded referee applies.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Rules {
+    /// Seconds per half.
+    pub half_duration: f64,
+    pub halves: u32,
+    /// A ball that has not moved more than this (mm) ...
+    pub stuck_ball_distance: f64,
+    /// ... for this long (s) is stuck and placed on the centre line.
+    pub stuck_ball_time: f64,
+}
+
+impl Rules {
+    pub fn match_duration(&self) -> f64 {
+        self.half_duration * self.halves as f64
+    }
+}
+
+/// Everything that describes the world of one field profile.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Profile {
+    pub name: FieldProfile,
+    pub field: Field,
+    pub ball: BallSpec,
+    pub robot: RobotModel,
+    pub markers: Markers,
+    pub rules: Rules,
+    pub robots_per_team: usize,
+    /// The camera's frame rate, frames per second.
+    pub camera_rate: f64,
+}
+
+impl Profile {
+    pub fn of(name: FieldProfile) -> Profile {
+        let robot = RobotModel {
+            wheel_base: 94.0,
+            top_speed: 900.0,
+            wheel_acceleration: 2500.0,
+            mass: 0.68,
+            traction: 0.8,
+            command_timeout: 0.5,
+        };
+        let markers = Markers {
+            team_circle_diameter: 50.0,
+            patch_diameter: 30.0,
+            patch_offset: 45.0,
+        };
+        let rules = Rules {
+            half_duration: 300.0,
+            halves: 2,
+            stuck_ball_distance: 50.0,
+            stuck_ball_time: 10.0,
+        };
+        let golf_ball = |diameter| BallSpec {
+            diameter,
+            mass: 0.046,
+            rolling_deceleration: 350.0,
+            sliding_deceleration: 1500.0,
+            rolling_fraction: 5.0 / 7.0,
+            wall_restitution: 0.7,
+            robot_restitution: 0.5,
+        };
+        let (field, ball, robots_per_team) = match name {
+            FieldProfile::Robocup97 => (
+                Field {
+                    length: 2740.0,
+                    width: 1525.0,
+                    goal_width: 500.0,
+                    goal_depth: 180.0,
+                    boundary: Boundary::Walls { corner: 30.0 },
+                    center_circle_radius: 250.0,
+                    line_width: 10.0,
+                    goal_area_depth: 150.0,
+                    goal_area_width: 800.0,
+                },
+                golf_ball(42.7),
+                5,
+            ),
+            FieldProfile::SslB => (
+                Field {
+                    length: 9000.0,
+                    width: 6000.0,
+                    goal_width: 1000.0,
+                    goal_depth: 180.0,
+                    boundary: Boundary::RunOff { margin: 300.0 },
+                    center_circle_radius: 500.0,
+                    line_width: 10.0,
+                    goal_area_depth: 1000.0,
+                    goal_area_width: 2000.0,
+                },
+                golf_ball(43.0),
+                6,
+            ),
+            FieldProfile::SslA => (
+                Field {
+                    length: 12000.0,
+                    width: 9000.0,
+                    goal_width: 1800.0,
+                    goal_depth: 180.0,
+                    boundary: Boundary::RunOff { margin: 300.0 },
+                    center_circle_radius: 500.0,
+                    line_width: 10.0,
+                    goal_area_depth: 1800.0,
+                    goal_area_width: 3600.0,
+                },
+                golf_ball(43.0),
+                11,
+            ),
+        };
+        Profile {
+            name,
+            field,
+            ball,
+            robot,
+            markers,
+            rules,
+            robots_per_team,
+            camera_rate: 30.0,
+        }
+    }
+
+    /// Seconds between two camera frames.
+    pub fn frame_period(&self) -> f64 {
+        1.0 / self.camera_rate
+    }
+
+    /// Default kick-off positions for `count` robots of a team that attacks +x (mirror
+    /// them for the other end). Robot 0 stands in front of its own goal; the kicking team
+    /// puts robot 1 just behind the ball; everyone else waits in its own half outside the
+    /// centre circle, spread across the field.
+    pub fn default_kickoff_positions(&self, count: usize, kicking: bool) -> Vec<Pose> {
+        let f = &self.field;
+        let margin = RobotFrame::Elongated.bounding_radius() + 20.0;
+        let mut poses = Vec::with_capacity(count);
+        if count == 0 {
+            return poses;
+        }
+        poses.push(Pose::new(
+            -f.half_length() + RobotFrame::Elongated.width(),
+            0.0,
+            std::f64::consts::FRAC_PI_2,
+        ));
+        let mut others = count - 1;
+        if kicking && others > 0 {
+            let behind = self.ball.radius() + RobotFrame::Base.length() / 2.0 + 15.0;
+            poses.push(Pose::new(-behind, 0.0, 0.0));
+            others -= 1;
+        }
+        // Spread the rest on two lines across the own half: a back line and a front line
+        // just outside the centre circle.
+        let back_x = -f.half_length() * 0.55;
+        let front_x = -(f.center_circle_radius + margin).min(f.half_length() * 0.35);
+        let front = others / 2;
+        let back = others - front;
+        let spread = |n: usize, i: usize| -> f64 {
+            let usable = f.width - 2.0 * margin;
+            -usable / 2.0 + usable * (i as f64 + 0.5) / n as f64
+        };
+        for i in 0..back {
+            poses.push(Pose::new(back_x, spread(back, i), 0.0));
+        }
+        for i in 0..front {
+            let y = spread(front, i);
+            // Keep the front line out of the centre circle.
+            let x = if y.abs() < f.center_circle_radius + margin {
+                front_x
+            } else {
+                -margin
+            };
+            poses.push(Pose::new(x, y, 0.0));
+        }
+        poses
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn profiles_parse_by_name() {
+        for p in FieldProfile::ALL {
+            assert_eq!(p.name().parse::<FieldProfile>(), Ok(p));
+        }
+        let err = "mars".parse::<FieldProfile>().unwrap_err();
+        assert!(err.to_string().contains("robocup97, ssl-b, ssl-a"));
+    }
+
+    #[test]
+    fn robocup97_is_the_table_tennis_table() {
+        let p = FieldProfile::Robocup97.profile();
+        assert_eq!(p.field.length, 2740.0);
+        assert_eq!(p.field.width, 1525.0);
+        assert_eq!(p.robots_per_team, 5);
+        // The association bound: under 30 mm per frame at 30 frames/s.
+        assert!(p.robot.top_speed / p.camera_rate <= 30.0);
+    }
+
+    #[test]
+    fn kickoff_positions_are_in_the_own_half_and_apart() {
+        for name in FieldProfile::ALL {
+            let p = name.profile();
+            for kicking in [true, false] {
+                let poses = p.default_kickoff_positions(p.robots_per_team, kicking);
+                assert_eq!(poses.len(), p.robots_per_team);
+                for (i, a) in poses.iter().enumerate() {
+                    assert!(a.position.x < 0.0, "{name} {i} {a:?}");
+                    assert!(p.field.contains(a.position));
+                    if !kicking {
+                        assert!(a.position.norm() > p.field.center_circle_radius);
+                    }
+                    for b in &poses[i + 1..] {
+                        assert!((a.position - b.position).norm() > 150.0, "{name}");
+                    }
+                }
+            }
+        }
+    }
+}

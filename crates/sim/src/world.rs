@@ -1,0 +1,360 @@
+//! The simulated world: a rapier2d world in metres behind an interface in millimetres.
+
+use crate::arena;
+use crate::ball::BallMotion;
+use crate::robot::Drive;
+use field::{
+    BallState, Pose, Profile, RobotCommand, RobotFrame, RobotId, RobotState, TeamColor, Vec2,
+    WorldState,
+};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use rapier2d_f64::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// mm -> m.
+const SCALE: f64 = 0.001;
+
+/// Tuning of the simulator (not facts of the world: those are in the profile).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimConfig {
+    /// Physics steps per second; a whole multiple of the camera rate.
+    pub physics_rate: f64,
+    /// Standard deviation of each wheel's fixed calibration error (a fraction): robots
+    /// never drive exactly as commanded.
+    pub wheel_gain_sigma: f64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            physics_rate: 240.0,
+            wheel_gain_sigma: 0.01,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    #[error("no robot {0} on the field")]
+    UnknownRobot(RobotId),
+    #[error("command for robot {0} is not finite")]
+    NotFinite(RobotId),
+}
+
+/// A robot's contact with the ball beginning.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Touch {
+    pub t: f64,
+    pub robot: RobotId,
+    /// Where the ball was, mm.
+    pub ball: Vec2,
+}
+
+struct SimRobot {
+    id: RobotId,
+    frame: RobotFrame,
+    body: RigidBodyHandle,
+    collider: ColliderHandle,
+    drive: Drive,
+    touching: bool,
+}
+
+/// The physics of a match: robots, ball, walls and goals of one profile.
+pub struct Simulator {
+    profile: Profile,
+    config: SimConfig,
+    world: PhysicsWorld,
+    ball_body: RigidBodyHandle,
+    ball_collider: ColliderHandle,
+    ball_motion: BallMotion,
+    robots: Vec<SimRobot>,
+    steps: u64,
+    touches: Vec<Touch>,
+}
+
+impl Simulator {
+    /// A world for `profile` with the robots of both teams (`frames[team]` lists one
+    /// frame per robot) standing on the centre line, out of the way, and the ball at the
+    /// centre. Place them with [`Simulator::place_robot`] before play.
+    pub fn new(
+        profile: &Profile,
+        frames: [&[RobotFrame]; 2],
+        config: SimConfig,
+        seed: u64,
+    ) -> Simulator {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO;
+        world.integration_parameters.dt = 1.0 / config.physics_rate;
+        arena::build(
+            &mut world,
+            &profile.field,
+            SCALE,
+            profile.ball.wall_restitution,
+        );
+
+        let ball = &profile.ball;
+        let (ball_body, ball_collider) = world.insert(
+            RigidBodyBuilder::dynamic().lock_rotations(),
+            ColliderBuilder::ball(ball.radius() * SCALE)
+                .mass(ball.mass)
+                .restitution(ball.wall_restitution)
+                .restitution_combine_rule(CoefficientCombineRule::Min)
+                .friction(0.1),
+        );
+
+        let gain = Normal::new(1.0, config.wheel_gain_sigma.max(0.0))
+            .unwrap_or_else(|_| Normal::new(1.0, 0.0).expect("zero sigma is valid"));
+        let mut robots = Vec::new();
+        for team in TeamColor::BOTH {
+            for (number, frame) in frames[team.index()].iter().enumerate() {
+                let (body, collider) = world.insert(
+                    RigidBodyBuilder::dynamic(),
+                    ColliderBuilder::cuboid(
+                        frame.length() / 2.0 * SCALE,
+                        frame.width() / 2.0 * SCALE,
+                    )
+                    .mass(profile.robot.mass)
+                    .restitution(profile.ball.robot_restitution)
+                    .restitution_combine_rule(CoefficientCombineRule::Min)
+                    .friction(0.3),
+                );
+                let gains = (gain.sample(&mut rng), gain.sample(&mut rng));
+                robots.push(SimRobot {
+                    id: RobotId::new(team, number as u8),
+                    frame: *frame,
+                    body,
+                    collider,
+                    drive: Drive::new(gains),
+                    touching: false,
+                });
+            }
+        }
+        // Stand every robot somewhere distinct until it is placed.
+        let count = robots.len().max(1) as f64;
+        let mut sim = Simulator {
+            profile: *profile,
+            config,
+            world,
+            ball_body,
+            ball_collider,
+            ball_motion: BallMotion::new(),
+            robots,
+            steps: 0,
+            touches: Vec::new(),
+        };
+        let ids: Vec<RobotId> = sim.robots.iter().map(|r| r.id).collect();
+        for (i, id) in ids.into_iter().enumerate() {
+            let x = profile.field.length * ((i as f64 + 0.5) / count - 0.5) * 0.9;
+            let y = profile.field.half_width() * 0.8;
+            sim.place_robot_unchecked(id, Pose::new(x, y, 0.0));
+        }
+        let _ = rng.random::<u64>(); // keep the stream position independent of team sizes
+        sim
+    }
+
+    pub fn profile(&self) -> &Profile {
+        &self.profile
+    }
+
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Simulation time, seconds.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 / self.config.physics_rate
+    }
+
+    /// The robots on the field, blue first.
+    pub fn robot_ids(&self) -> impl Iterator<Item = RobotId> + '_ {
+        self.robots.iter().map(|r| r.id)
+    }
+
+    /// Gives robot `id` a new command; it holds until the next one (or the timeout).
+    pub fn command(&mut self, id: RobotId, command: RobotCommand) -> Result<(), SimError> {
+        if !command.is_finite() {
+            return Err(SimError::NotFinite(id));
+        }
+        let now = self.time();
+        let robot = self.robot_mut(id)?;
+        robot.drive.set_command(command, now);
+        Ok(())
+    }
+
+    /// Puts robot `id` at `pose`, at rest, wheels stopped.
+    pub fn place_robot(&mut self, id: RobotId, pose: Pose) -> Result<(), SimError> {
+        self.robot_mut(id)?;
+        self.place_robot_unchecked(id, pose);
+        Ok(())
+    }
+
+    fn place_robot_unchecked(&mut self, id: RobotId, pose: Pose) {
+        let Some(robot) = self.robots.iter_mut().find(|r| r.id == id) else {
+            return;
+        };
+        robot.drive.reset();
+        if let Some(body) = self.world.bodies.get_mut(robot.body) {
+            body.set_position(
+                Pose2::new(
+                    Vector::new(pose.position.x * SCALE, pose.position.y * SCALE),
+                    pose.heading,
+                ),
+                true,
+            );
+            body.set_linvel(Vector::ZERO, true);
+            body.set_angvel(0.0, true);
+        }
+    }
+
+    /// Puts the ball at `position` moving at `velocity` (mm, mm/s), rolling.
+    pub fn place_ball(&mut self, position: Vec2, velocity: Vec2) {
+        if let Some(body) = self.world.bodies.get_mut(self.ball_body) {
+            body.set_translation(
+                Vector::new(position.x * SCALE, position.y * SCALE),
+                true,
+            );
+            body.set_linvel(Vector::new(velocity.x * SCALE, velocity.y * SCALE), true);
+        }
+        self.ball_motion.place([velocity.x, velocity.y]);
+    }
+
+    fn robot_mut(&mut self, id: RobotId) -> Result<&mut SimRobot, SimError> {
+        self.robots
+            .iter_mut()
+            .find(|r| r.id == id)
+            .ok_or(SimError::UnknownRobot(id))
+    }
+
+    /// How many physics steps make one camera frame.
+    pub fn steps_per_frame(&self) -> u64 {
+        (self.config.physics_rate / self.profile.camera_rate).round().max(1.0) as u64
+    }
+
+    /// Advances by one camera frame.
+    pub fn step_frame(&mut self) {
+        for _ in 0..self.steps_per_frame() {
+            self.step();
+        }
+    }
+
+    /// Advances by one physics step.
+    pub fn step(&mut self) {
+        let dt = 1.0 / self.config.physics_rate;
+        let now = self.time();
+        let model = self.profile.robot;
+        for robot in &mut self.robots {
+            let Some(body) = self.world.bodies.get_mut(robot.body) else {
+                continue;
+            };
+            let heading = body.rotation().angle();
+            let (c, s) = (heading.cos(), heading.sin());
+            let v = body.linvel();
+            let forward = v.x * c + v.y * s;
+            let lateral = -v.x * s + v.y * c;
+            let mass = body.mass();
+            let inertia = body.mass_properties().effective_angular_inertia();
+            let impulse = robot.drive.step(
+                &model,
+                now,
+                dt,
+                (forward, lateral, body.angvel()),
+                mass,
+                inertia,
+            );
+            let linear = Vector::new(
+                impulse.forward * c - impulse.lateral * s,
+                impulse.forward * s + impulse.lateral * c,
+            );
+            body.apply_impulse(linear, true);
+            body.apply_torque_impulse(impulse.angular, true);
+        }
+        self.world.step();
+        self.steps += 1;
+
+        if let Some(ball) = self.world.bodies.get_mut(self.ball_body) {
+            let v = ball.linvel();
+            let out = self
+                .ball_motion
+                .step(&self.profile.ball, [v.x / SCALE, v.y / SCALE], dt);
+            ball.set_linvel(Vector::new(out[0] * SCALE, out[1] * SCALE), true);
+        }
+        let ball_position = self.ball_position();
+        let t = self.time();
+        for robot in &mut self.robots {
+            let touching = self
+                .world
+                .narrow_phase
+                .contact_pair(self.ball_collider, robot.collider)
+                .is_some_and(|pair| pair.has_any_active_contact());
+            if touching && !robot.touching {
+                self.touches.push(Touch {
+                    t,
+                    robot: robot.id,
+                    ball: ball_position,
+                });
+            }
+            robot.touching = touching;
+        }
+    }
+
+    fn ball_position(&self) -> Vec2 {
+        self.world
+            .bodies
+            .get(self.ball_body)
+            .map(|b| Vec2::new(b.translation().x / SCALE, b.translation().y / SCALE))
+            .unwrap_or_else(Vec2::zeros)
+    }
+
+    /// The touches that began since the last call, oldest first.
+    pub fn take_touches(&mut self) -> Vec<Touch> {
+        std::mem::take(&mut self.touches)
+    }
+
+    /// The robots in contact with the ball now.
+    pub fn touching_ball(&self) -> impl Iterator<Item = RobotId> + '_ {
+        self.robots.iter().filter(|r| r.touching).map(|r| r.id)
+    }
+
+    /// A snapshot of everything on the field.
+    pub fn state(&self) -> WorldState {
+        let ball = self
+            .world
+            .bodies
+            .get(self.ball_body)
+            .map(|b| BallState {
+                position: Vec2::new(b.translation().x / SCALE, b.translation().y / SCALE),
+                velocity: Vec2::new(b.linvel().x / SCALE, b.linvel().y / SCALE),
+            })
+            .unwrap_or(BallState {
+                position: Vec2::zeros(),
+                velocity: Vec2::zeros(),
+            });
+        let robots = self
+            .robots
+            .iter()
+            .filter_map(|r| {
+                let b = self.world.bodies.get(r.body)?;
+                Some(RobotState {
+                    id: r.id,
+                    pose: Pose::new(
+                        b.translation().x / SCALE,
+                        b.translation().y / SCALE,
+                        b.rotation().angle(),
+                    ),
+                    velocity: Vec2::new(b.linvel().x / SCALE, b.linvel().y / SCALE),
+                    angular_velocity: b.angvel(),
+                    frame: r.frame,
+                })
+            })
+            .collect();
+        WorldState {
+            t: self.time(),
+            ball,
+            robots,
+        }
+    }
+}

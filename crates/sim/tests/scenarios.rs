@@ -1,0 +1,184 @@
+//! Scenario tests of the simulator: one situation each, one expected outcome.
+
+use field::{FieldProfile, Pose, Profile, RobotCommand, RobotFrame, RobotId, TeamColor, Vec2};
+use sim::{MatchEventKind, Referee, SimConfig, Simulator};
+
+fn profile() -> Profile {
+    FieldProfile::Robocup97.profile()
+}
+
+/// A world with one blue robot (base frame) parked in a corner, out of the way.
+fn one_robot_world() -> Simulator {
+    let p = profile();
+    let mut sim = Simulator::new(&p, [&[RobotFrame::Base][..], &[]], SimConfig::default(), 7);
+    sim.place_robot(blue(0), Pose::new(-1200.0, -600.0, 0.0)).unwrap();
+    sim
+}
+
+fn blue(n: u8) -> RobotId {
+    RobotId::new(TeamColor::Blue, n)
+}
+
+#[test]
+fn a_ball_rolled_at_a_wall_bounces_with_the_configured_restitution() {
+    let p = profile();
+    for speed in [600.0, 1000.0, 1500.0] {
+        let mut sim = one_robot_world();
+        sim.place_ball(Vec2::new(300.0, 500.0), Vec2::new(0.0, speed));
+        let mut before = sim.state().ball.velocity;
+        let mut after = None;
+        for _ in 0..600 {
+            sim.step();
+            let v = sim.state().ball.velocity;
+            if v.y < 0.0 {
+                after = Some(v);
+                break;
+            }
+            before = v;
+        }
+        let after = after.expect("the ball came back from the wall");
+        let ratio = -after.y / before.y;
+        assert!(
+            (ratio - p.ball.wall_restitution).abs() < 0.05,
+            "speed {speed}: restitution {ratio}, configured {}",
+            p.ball.wall_restitution
+        );
+    }
+}
+
+#[test]
+fn a_ball_left_alone_rolls_to_a_stop() {
+    let p = profile();
+    let mut sim = one_robot_world();
+    let v0 = 800.0;
+    sim.place_ball(Vec2::new(-800.0, 100.0), Vec2::new(v0, 0.0));
+    for _ in 0..(240 * 8) {
+        sim.step();
+    }
+    let ball = sim.state().ball;
+    assert_eq!(ball.velocity, Vec2::zeros());
+    // A rolling ball covers v0^2 / (2 a) with constant deceleration.
+    let expected = v0 * v0 / (2.0 * p.ball.rolling_deceleration);
+    let travelled = ball.position.x + 800.0;
+    assert!(
+        (travelled - expected).abs() < 0.02 * expected,
+        "{travelled} vs {expected}"
+    );
+    for _ in 0..240 {
+        sim.step();
+    }
+    assert_eq!(sim.state().ball.position, ball.position);
+}
+
+#[test]
+fn a_robot_at_full_speed_reaches_but_never_exceeds_the_top_speed() {
+    let p = profile();
+    for seed in 0..10 {
+        let mut sim = Simulator::new(&p, [&[RobotFrame::Base][..], &[]], SimConfig::default(), seed);
+        sim.place_robot(blue(0), Pose::new(-1200.0, 0.0, 0.0)).unwrap();
+        sim.place_ball(Vec2::new(0.0, 700.0), Vec2::zeros());
+        let mut top: f64 = 0.0;
+        for _ in 0..(240 * 2) {
+            sim.command(blue(0), RobotCommand::Velocity { v: 5000.0, omega: 0.0 })
+                .unwrap();
+            sim.step();
+            top = top.max(sim.state().robots[0].velocity.norm());
+        }
+        assert!(top > 0.98 * p.robot.top_speed, "seed {seed}: reached {top}");
+        assert!(top <= p.robot.top_speed + 1e-6, "seed {seed}: exceeded with {top}");
+    }
+}
+
+#[test]
+fn a_robot_cannot_leave_the_field_through_a_wall() {
+    let p = profile();
+    let f = p.field;
+    for k in 0..16 {
+        let heading = k as f64 * std::f64::consts::TAU / 16.0;
+        let mut sim = one_robot_world();
+        sim.place_robot(blue(0), Pose::new(300.0, 200.0, heading)).unwrap();
+        for _ in 0..(240 * 6) {
+            sim.command(blue(0), RobotCommand::Wheels { left: 900.0, right: 890.0 })
+                .unwrap();
+            sim.step();
+            let pos = sim.state().robots[0].pose.position;
+            assert!(pos.y.abs() < f.half_width(), "heading {heading}: {pos:?}");
+            assert!(pos.x.abs() < f.half_length() + f.goal_depth, "heading {heading}: {pos:?}");
+        }
+    }
+}
+
+#[test]
+fn a_ball_pushed_into_the_goal_counts_once_and_resets_to_kick_off() {
+    let p = profile();
+    let mut sim = one_robot_world();
+    let kickoff = |kicking: bool| p.default_kickoff_positions(1, kicking);
+    let mut referee = Referee::new(
+        &p,
+        600.0,
+        [[kickoff(false), kickoff(true)], [vec![], vec![]]],
+    );
+    referee.start(&mut sim);
+    // The robot drives the ball from just in front of the +x goal into it.
+    sim.place_ball(Vec2::new(p.field.half_length() - 150.0, 0.0), Vec2::zeros());
+    sim.place_robot(blue(0), Pose::new(p.field.half_length() - 250.0, 0.0, 0.0))
+        .unwrap();
+    let mut goals = Vec::new();
+    let mut kickoffs = 0;
+    for _ in 0..(30 * 4) {
+        sim.command(blue(0), RobotCommand::Velocity { v: 400.0, omega: 0.0 })
+            .unwrap();
+        sim.step_frame();
+        for event in referee.update(&mut sim) {
+            match event.kind {
+                MatchEventKind::Goal { team, scorer, .. } => goals.push((team, scorer)),
+                MatchEventKind::Kickoff { team } => {
+                    kickoffs += 1;
+                    assert_eq!(team, TeamColor::Yellow, "the conceding team kicks off");
+                    let state = sim.state();
+                    assert_eq!(state.ball.position, Vec2::zeros());
+                    assert_eq!(state.robots[0].pose.position, kickoff(false)[0].position);
+                }
+                _ => {}
+            }
+        }
+    }
+    assert_eq!(goals, vec![(TeamColor::Blue, Some(0))]);
+    assert_eq!(kickoffs, 1);
+    assert_eq!(referee.score(TeamColor::Blue), 1);
+}
+
+#[test]
+fn the_same_seed_and_commands_give_the_same_world_bit_for_bit() {
+    let p = profile();
+    let run = |seed| {
+        let frames = [RobotFrame::Elongated, RobotFrame::Base];
+        let mut sim = Simulator::new(&p, [&frames, &frames], SimConfig::default(), seed);
+        for (i, id) in sim.robot_ids().collect::<Vec<_>>().into_iter().enumerate() {
+            sim.place_robot(id, Pose::new(-600.0 + 300.0 * i as f64, 50.0 * i as f64, i as f64))
+                .unwrap();
+        }
+        sim.place_ball(Vec2::new(0.0, 0.0), Vec2::new(700.0, 300.0));
+        for step in 0..2000 {
+            for (i, id) in sim.robot_ids().collect::<Vec<_>>().into_iter().enumerate() {
+                let v = 900.0 * ((step as f64 / 200.0) + i as f64).sin();
+                sim.command(id, RobotCommand::Velocity { v, omega: 1.0 }).unwrap();
+            }
+            sim.step();
+        }
+        sim.state()
+    };
+    assert_eq!(run(3), run(3));
+    assert_ne!(run(3), run(4), "the seed reaches the wheels");
+}
+
+#[test]
+fn non_finite_commands_are_refused() {
+    let mut sim = one_robot_world();
+    assert!(sim
+        .command(blue(0), RobotCommand::Velocity { v: f64::NAN, omega: 0.0 })
+        .is_err());
+    assert!(sim
+        .command(RobotId::new(TeamColor::Yellow, 3), RobotCommand::STOP)
+        .is_err());
+}
