@@ -45,7 +45,11 @@ pub(crate) fn arena_shapes(field: &Field) -> (Vec<WallBox>, Vec<[[f64; 2]; 3]>) 
                         let a = [sign * (hl - corner), ysign * hw];
                         let b = [sign * hl, ysign * (hw - corner)];
                         // Counter-clockwise winding, whatever the quadrant.
-                        triangles.push(if sign * ysign > 0.0 { [c, b, a] } else { [c, a, b] });
+                        triangles.push(if sign * ysign > 0.0 {
+                            [c, b, a]
+                        } else {
+                            [c, a, b]
+                        });
                     }
                 }
             }

@@ -34,7 +34,8 @@ impl BallMotion {
     /// and returns the new velocity.
     pub fn step(&mut self, spec: &BallSpec, velocity: [f64; 2], dt: f64) -> [f64; 2] {
         let speed = velocity[0].hypot(velocity[1]);
-        let change = (velocity[0] - self.last_velocity[0]).hypot(velocity[1] - self.last_velocity[1]);
+        let change =
+            (velocity[0] - self.last_velocity[0]).hypot(velocity[1] - self.last_velocity[1]);
         if change > HIT_THRESHOLD {
             self.rolls_below = spec.rolling_fraction * speed;
         }
@@ -45,7 +46,10 @@ impl BallMotion {
         };
         let new_speed = (speed - deceleration * dt).max(0.0);
         let out = if speed > 0.0 {
-            [velocity[0] * new_speed / speed, velocity[1] * new_speed / speed]
+            [
+                velocity[0] * new_speed / speed,
+                velocity[1] * new_speed / speed,
+            ]
         } else {
             [0.0, 0.0]
         };

@@ -46,7 +46,8 @@ pub fn detect<R: Rng>(
 ) -> DetectionFrame {
     let sigma = noise.position_sigma.max(0.0);
     let position = Normal::new(0.0, sigma).unwrap_or_else(|_| zero_normal());
-    let heading = Normal::new(0.0, noise.orientation_sigma.max(0.0)).unwrap_or_else(|_| zero_normal());
+    let heading =
+        Normal::new(0.0, noise.orientation_sigma.max(0.0)).unwrap_or_else(|_| zero_normal());
     let miss = noise.miss_rate.clamp(0.0, 1.0);
     let mut frame = DetectionFrame {
         t: state.t,
@@ -107,7 +108,6 @@ pub fn detect<R: Rng>(
 fn zero_normal() -> Normal<f64> {
     Normal::new(0.0, 0.0).expect("a zero standard deviation is valid")
 }
-
 
 #[cfg(test)]
 mod tests {

@@ -18,8 +18,10 @@ pub struct MatchEvent {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum MatchEventKind {
-    /// `team` scored. `scorer` is the robot of `team` that touched the ball last, or
-    /// `None` when the last touch was an opponent's (`own_goal`) or nobody's.
+    /// `team` scored. `scorer` is the robot of `team` that touched the ball last since
+    /// the last restart (a deflection by a defender does not take the goal from the
+    /// shooter), or `None` when no robot of `team` touched it: then `own_goal` says
+    /// whether an opponent did.
     Goal {
         team: TeamColor,
         scorer: Option<u8>,
@@ -36,11 +38,19 @@ pub enum MatchEventKind {
         distance_mm: f64,
     },
     /// Robots and ball were reset to the kick-off positions; `team` kicks off.
-    Kickoff { team: TeamColor },
+    Kickoff {
+        team: TeamColor,
+    },
     /// The ball had not moved for the stuck-ball time and was placed at `(x, y)`.
-    StuckBall { x: f64, y: f64 },
+    StuckBall {
+        x: f64,
+        y: f64,
+    },
     /// The ball crossed the field line outside the goals and was placed at `(x, y)`.
-    BallOut { x: f64, y: f64 },
+    BallOut {
+        x: f64,
+        y: f64,
+    },
     HalfTime,
 }
 
@@ -67,6 +77,8 @@ pub struct Referee {
     stats: [TeamStats; 2],
     kickoff: [KickoffPositions; 2],
     last_touch: Option<Touch>,
+    /// Each team's last touch since the last restart.
+    last_team_touch: [Option<Touch>; 2],
     stuck_anchor: Vec2,
     stuck_since: f64,
     last_t: f64,
@@ -85,6 +97,7 @@ impl Referee {
             stats: [TeamStats::default(); 2],
             kickoff,
             last_touch: None,
+            last_team_touch: [None, None],
             stuck_anchor: Vec2::zeros(),
             stuck_since: 0.0,
             last_t: 0.0,
@@ -113,7 +126,11 @@ impl Referee {
     /// The end of the x axis (+1 or -1) whose goal `team` attacks now: blue attacks +x in
     /// the first half, and the teams swap at each half time.
     pub fn attack_sign(&self, team: TeamColor) -> f64 {
-        let blue = if self.half % 2 == 0 { 1.0 } else { -1.0 };
+        let blue = if self.half.is_multiple_of(2) {
+            1.0
+        } else {
+            -1.0
+        };
         match team {
             TeamColor::Blue => blue,
             TeamColor::Yellow => -blue,
@@ -160,7 +177,7 @@ impl Referee {
                 kind: MatchEventKind::HalfTime,
             });
             // The team that did not kick off the previous half kicks off this one.
-            let kicker = if self.half % 2 == 0 {
+            let kicker = if self.half.is_multiple_of(2) {
                 TeamColor::Blue
             } else {
                 TeamColor::Yellow
@@ -178,10 +195,12 @@ impl Referee {
                 .into_iter()
                 .find(|&c| self.attack_sign(c) == end)
                 .unwrap_or(TeamColor::Blue);
-            let (scorer, own_goal) = match &self.last_touch {
-                Some(touch) if touch.robot.team == team => (Some(touch.robot.number), false),
-                Some(_) => (None, true),
-                None => (None, false),
+            let (scorer, own_goal) = match &self.last_team_touch[team.index()] {
+                Some(touch) => (Some(touch.robot.number), false),
+                None => (
+                    None,
+                    self.last_team_touch[team.opponent().index()].is_some(),
+                ),
             };
             self.stats[team.index()].goals += 1;
             if own_goal {
@@ -199,8 +218,10 @@ impl Referee {
             return events;
         }
 
-        let outside = ball.x.abs() > field.half_length() + r || ball.y.abs() > field.half_width() + r;
-        let in_goal_mouth = ball.x.abs() > field.half_length() - r && ball.y.abs() < field.goal_width / 2.0;
+        let outside =
+            ball.x.abs() > field.half_length() + r || ball.y.abs() > field.half_width() + r;
+        let in_goal_mouth =
+            ball.x.abs() > field.half_length() - r && ball.y.abs() < field.goal_width / 2.0;
         let out = match field.boundary {
             Boundary::RunOff { .. } => outside && !in_goal_mouth,
             // Walls keep the ball in; anything outside got through and is put back.
@@ -209,8 +230,10 @@ impl Referee {
         if out {
             let inset = 100.0_f64.min(field.half_width() / 2.0);
             let p = Vec2::new(
-                ball.x.clamp(-field.half_length() + inset, field.half_length() - inset),
-                ball.y.clamp(-field.half_width() + inset, field.half_width() - inset),
+                ball.x
+                    .clamp(-field.half_length() + inset, field.half_length() - inset),
+                ball.y
+                    .clamp(-field.half_width() + inset, field.half_width() - inset),
             );
             let p = self.free_spot(&state, p, Vec2::new(1.0, 0.0));
             self.place_ball(sim, p, t);
@@ -238,7 +261,11 @@ impl Referee {
     fn account_motion(&mut self, state: &field::WorldState) {
         for robot in &state.robots {
             let p = robot.pose.position;
-            if let Some(entry) = self.last_positions.iter_mut().find(|(id, _)| *id == robot.id) {
+            if let Some(entry) = self
+                .last_positions
+                .iter_mut()
+                .find(|(id, _)| *id == robot.id)
+            {
                 self.stats[robot.id.team.index()].distance_m += (p - entry.1).norm() / 1000.0;
                 entry.1 = p;
             } else {
@@ -266,6 +293,7 @@ impl Referee {
             }
         }
         self.last_touch = Some(touch);
+        self.last_team_touch[team.index()] = Some(touch);
     }
 
     /// The nearest point to `start` along `axis` (both ways) where the ball would touch
@@ -278,10 +306,9 @@ impl Referee {
             self.profile.field.half_length() - r - 20.0
         };
         let free = |p: Vec2| {
-            state
-                .robots
-                .iter()
-                .all(|robot| (robot.pose.position - p).norm() > robot.frame.bounding_radius() + r + 10.0)
+            state.robots.iter().all(|robot| {
+                (robot.pose.position - p).norm() > robot.frame.bounding_radius() + r + 10.0
+            })
         };
         let step = 10.0;
         let start_along = start.dot(&axis);
@@ -303,6 +330,7 @@ impl Referee {
         self.stuck_anchor = p;
         self.stuck_since = t;
         self.last_touch = None;
+        self.last_team_touch = [None, None];
         self.resets += 1;
     }
 

@@ -116,19 +116,38 @@ mod tests {
     fn wheels_ramp_at_the_bounded_acceleration_and_stop_after_timeout() {
         let model = FieldProfile::Robocup97.profile().robot;
         let mut drive = Drive::new((1.0, 1.0));
-        drive.set_command(RobotCommand::Velocity { v: 5000.0, omega: 0.0 }, 0.0);
+        drive.set_command(
+            RobotCommand::Velocity {
+                v: 5000.0,
+                omega: 0.0,
+            },
+            0.0,
+        );
         let dt = 1.0 / 240.0;
         drive.step(&model, 0.0, dt, (0.0, 0.0, 0.0), 0.68, 0.001);
         assert!((drive.wheels.0 - model.wheel_acceleration * dt).abs() < 1e-9);
         for i in 0..240 {
             let now = i as f64 * dt;
-            drive.set_command(RobotCommand::Velocity { v: 5000.0, omega: 0.0 }, now);
+            drive.set_command(
+                RobotCommand::Velocity {
+                    v: 5000.0,
+                    omega: 0.0,
+                },
+                now,
+            );
             drive.step(&model, now, dt, (0.0, 0.0, 0.0), 0.68, 0.001);
         }
         assert_eq!(drive.wheels, (model.top_speed, model.top_speed));
         // No new command for longer than the timeout: the set points fall back to zero.
         for i in 0..240 {
-            drive.step(&model, 1.0 + i as f64 * dt, dt, (0.0, 0.0, 0.0), 0.68, 0.001);
+            drive.step(
+                &model,
+                1.0 + i as f64 * dt,
+                dt,
+                (0.0, 0.0, 0.0),
+                0.68,
+                0.001,
+            );
         }
         assert_eq!(drive.wheels, (0.0, 0.0));
     }

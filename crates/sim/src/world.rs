@@ -22,6 +22,8 @@ const SCALE: f64 = 0.001;
 pub struct SimConfig {
     /// Physics steps per second; a whole multiple of the camera rate.
     pub physics_rate: f64,
+    /// Contact solver iterations per physics step.
+    pub solver_iterations: usize,
     /// Standard deviation of each wheel's fixed calibration error (a fraction): robots
     /// never drive exactly as commanded.
     pub wheel_gain_sigma: f64,
@@ -30,7 +32,10 @@ pub struct SimConfig {
 impl Default for SimConfig {
     fn default() -> Self {
         SimConfig {
-            physics_rate: 240.0,
+            // 4 steps per camera frame: the ball moves at most ~15 mm per step, well
+            // under its radius, and a 600 s match stays well under a second of wall time.
+            physics_rate: 120.0,
+            solver_iterations: 2,
             wheel_gain_sigma: 0.01,
         }
     }
@@ -89,6 +94,7 @@ impl Simulator {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
         world.integration_parameters.dt = 1.0 / config.physics_rate;
+        world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
         arena::build(
             &mut world,
             &profile.field,
@@ -213,10 +219,7 @@ impl Simulator {
     /// Puts the ball at `position` moving at `velocity` (mm, mm/s), rolling.
     pub fn place_ball(&mut self, position: Vec2, velocity: Vec2) {
         if let Some(body) = self.world.bodies.get_mut(self.ball_body) {
-            body.set_translation(
-                Vector::new(position.x * SCALE, position.y * SCALE),
-                true,
-            );
+            body.set_translation(Vector::new(position.x * SCALE, position.y * SCALE), true);
             body.set_linvel(Vector::new(velocity.x * SCALE, velocity.y * SCALE), true);
         }
         self.ball_motion.place([velocity.x, velocity.y]);
@@ -231,7 +234,9 @@ impl Simulator {
 
     /// How many physics steps make one camera frame.
     pub fn steps_per_frame(&self) -> u64 {
-        (self.config.physics_rate / self.profile.camera_rate).round().max(1.0) as u64
+        (self.config.physics_rate / self.profile.camera_rate)
+            .round()
+            .max(1.0) as u64
     }
 
     /// Advances by one camera frame.

@@ -11,7 +11,8 @@ fn profile() -> Profile {
 fn one_robot_world() -> Simulator {
     let p = profile();
     let mut sim = Simulator::new(&p, [&[RobotFrame::Base][..], &[]], SimConfig::default(), 7);
-    sim.place_robot(blue(0), Pose::new(-1200.0, -600.0, 0.0)).unwrap();
+    sim.place_robot(blue(0), Pose::new(-1200.0, -600.0, 0.0))
+        .unwrap();
     sim
 }
 
@@ -74,18 +75,33 @@ fn a_ball_left_alone_rolls_to_a_stop() {
 fn a_robot_at_full_speed_reaches_but_never_exceeds_the_top_speed() {
     let p = profile();
     for seed in 0..10 {
-        let mut sim = Simulator::new(&p, [&[RobotFrame::Base][..], &[]], SimConfig::default(), seed);
-        sim.place_robot(blue(0), Pose::new(-1200.0, 0.0, 0.0)).unwrap();
+        let mut sim = Simulator::new(
+            &p,
+            [&[RobotFrame::Base][..], &[]],
+            SimConfig::default(),
+            seed,
+        );
+        sim.place_robot(blue(0), Pose::new(-1200.0, 0.0, 0.0))
+            .unwrap();
         sim.place_ball(Vec2::new(0.0, 700.0), Vec2::zeros());
         let mut top: f64 = 0.0;
         for _ in 0..(240 * 2) {
-            sim.command(blue(0), RobotCommand::Velocity { v: 5000.0, omega: 0.0 })
-                .unwrap();
+            sim.command(
+                blue(0),
+                RobotCommand::Velocity {
+                    v: 5000.0,
+                    omega: 0.0,
+                },
+            )
+            .unwrap();
             sim.step();
             top = top.max(sim.state().robots[0].velocity.norm());
         }
         assert!(top > 0.98 * p.robot.top_speed, "seed {seed}: reached {top}");
-        assert!(top <= p.robot.top_speed + 1e-6, "seed {seed}: exceeded with {top}");
+        assert!(
+            top <= p.robot.top_speed + 1e-6,
+            "seed {seed}: exceeded with {top}"
+        );
     }
 }
 
@@ -96,14 +112,24 @@ fn a_robot_cannot_leave_the_field_through_a_wall() {
     for k in 0..16 {
         let heading = k as f64 * std::f64::consts::TAU / 16.0;
         let mut sim = one_robot_world();
-        sim.place_robot(blue(0), Pose::new(300.0, 200.0, heading)).unwrap();
+        sim.place_robot(blue(0), Pose::new(300.0, 200.0, heading))
+            .unwrap();
         for _ in 0..(240 * 6) {
-            sim.command(blue(0), RobotCommand::Wheels { left: 900.0, right: 890.0 })
-                .unwrap();
+            sim.command(
+                blue(0),
+                RobotCommand::Wheels {
+                    left: 900.0,
+                    right: 890.0,
+                },
+            )
+            .unwrap();
             sim.step();
             let pos = sim.state().robots[0].pose.position;
             assert!(pos.y.abs() < f.half_width(), "heading {heading}: {pos:?}");
-            assert!(pos.x.abs() < f.half_length() + f.goal_depth, "heading {heading}: {pos:?}");
+            assert!(
+                pos.x.abs() < f.half_length() + f.goal_depth,
+                "heading {heading}: {pos:?}"
+            );
         }
     }
 }
@@ -126,8 +152,14 @@ fn a_ball_pushed_into_the_goal_counts_once_and_resets_to_kick_off() {
     let mut goals = Vec::new();
     let mut kickoffs = 0;
     for _ in 0..(30 * 4) {
-        sim.command(blue(0), RobotCommand::Velocity { v: 400.0, omega: 0.0 })
-            .unwrap();
+        sim.command(
+            blue(0),
+            RobotCommand::Velocity {
+                v: 400.0,
+                omega: 0.0,
+            },
+        )
+        .unwrap();
         sim.step_frame();
         for event in referee.update(&mut sim) {
             match event.kind {
@@ -155,14 +187,18 @@ fn the_same_seed_and_commands_give_the_same_world_bit_for_bit() {
         let frames = [RobotFrame::Elongated, RobotFrame::Base];
         let mut sim = Simulator::new(&p, [&frames, &frames], SimConfig::default(), seed);
         for (i, id) in sim.robot_ids().collect::<Vec<_>>().into_iter().enumerate() {
-            sim.place_robot(id, Pose::new(-600.0 + 300.0 * i as f64, 50.0 * i as f64, i as f64))
-                .unwrap();
+            sim.place_robot(
+                id,
+                Pose::new(-600.0 + 300.0 * i as f64, 50.0 * i as f64, i as f64),
+            )
+            .unwrap();
         }
         sim.place_ball(Vec2::new(0.0, 0.0), Vec2::new(700.0, 300.0));
         for step in 0..2000 {
             for (i, id) in sim.robot_ids().collect::<Vec<_>>().into_iter().enumerate() {
                 let v = 900.0 * ((step as f64 / 200.0) + i as f64).sin();
-                sim.command(id, RobotCommand::Velocity { v, omega: 1.0 }).unwrap();
+                sim.command(id, RobotCommand::Velocity { v, omega: 1.0 })
+                    .unwrap();
             }
             sim.step();
         }
@@ -176,7 +212,13 @@ fn the_same_seed_and_commands_give_the_same_world_bit_for_bit() {
 fn non_finite_commands_are_refused() {
     let mut sim = one_robot_world();
     assert!(sim
-        .command(blue(0), RobotCommand::Velocity { v: f64::NAN, omega: 0.0 })
+        .command(
+            blue(0),
+            RobotCommand::Velocity {
+                v: f64::NAN,
+                omega: 0.0
+            }
+        )
         .is_err());
     assert!(sim
         .command(RobotId::new(TeamColor::Yellow, 3), RobotCommand::STOP)

@@ -1,0 +1,239 @@
+//! One match, frame by frame: camera frame -> perception -> tracking -> world model ->
+//! brains -> commands -> physics, with the referee watching (the paper's Figure 2).
+
+use crate::report::MatchReport;
+use field::{FieldProfile, Pose, Profile, RobotCommand, RobotId, TeamColor};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use sim::{perception, DetectionNoise, MatchEvent, Referee, SimConfig, Simulator};
+use std::time::{Duration, Instant};
+use team::{team_by_name, Brain, Team, UnknownTeam};
+use tracking::{Tracker, TrackerConfig, WorldModel};
+
+/// What the agents perceive the world through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Perception {
+    /// The simulator's exact state.
+    Truth,
+    /// A noisy vision system's detections, through each team's tracker.
+    Detections,
+}
+
+impl Perception {
+    pub fn name(self) -> &'static str {
+        match self {
+            Perception::Truth => "truth",
+            Perception::Detections => "detections",
+        }
+    }
+}
+
+/// Everything that decides a match. The same config gives the same match, bit for bit.
+#[derive(Debug, Clone)]
+pub struct MatchConfig {
+    /// Plays blue and kicks off.
+    pub home: String,
+    pub away: String,
+    pub seed: u64,
+    /// Seconds; `None` for the profile's full match.
+    pub duration: Option<f64>,
+    pub field: FieldProfile,
+    pub perception: Perception,
+    /// Pace the match to the wall clock.
+    pub realtime: bool,
+    pub sim: SimConfig,
+    pub noise: DetectionNoise,
+}
+
+impl Default for MatchConfig {
+    fn default() -> Self {
+        MatchConfig {
+            home: "chaser".into(),
+            away: "chaser".into(),
+            seed: 1,
+            duration: None,
+            field: FieldProfile::Robocup97,
+            perception: Perception::Detections,
+            realtime: false,
+            sim: SimConfig::default(),
+            noise: DetectionNoise::default(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MatchError {
+    #[error(transparent)]
+    UnknownTeam(#[from] UnknownTeam),
+    #[error("duration must be a positive number of seconds, not {0}")]
+    BadDuration(f64),
+}
+
+/// A match in progress.
+pub struct Match {
+    config: MatchConfig,
+    profile: Profile,
+    sim: Simulator,
+    referee: Referee,
+    teams: [Box<dyn Team>; 2],
+    brains: [Vec<Box<dyn Brain>>; 2],
+    trackers: [Tracker; 2],
+    perception_rng: ChaCha8Rng,
+    seen_resets: u64,
+    events: Vec<MatchEvent>,
+    /// Commands a brain produced that the simulator refused (not finite).
+    refused_commands: u64,
+}
+
+impl Match {
+    pub fn new(config: MatchConfig) -> Result<Match, MatchError> {
+        let profile = config.field.profile();
+        let duration = config.duration.unwrap_or(profile.rules.match_duration());
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(MatchError::BadDuration(duration));
+        }
+        let teams = [team_by_name(&config.home)?, team_by_name(&config.away)?];
+        let frames = [teams[0].frames(&profile), teams[1].frames(&profile)];
+        // Independent streams for physics and perception, both from the one seed.
+        let sim = Simulator::new(&profile, [&frames[0], &frames[1]], config.sim, config.seed);
+        let perception_rng = ChaCha8Rng::seed_from_u64(config.seed ^ 0x5eed_0fc0_ffee);
+        let kickoff = |t: &dyn Team| {
+            [
+                t.kickoff_positions(&profile, false),
+                t.kickoff_positions(&profile, true),
+            ]
+        };
+        let referee = Referee::new(
+            &profile,
+            duration,
+            [kickoff(&*teams[0]), kickoff(&*teams[1])],
+        );
+        let brains = [0, 1].map(|i| {
+            (0..frames[i].len())
+                .map(|n| teams[i].brain(n as u8, &profile))
+                .collect::<Vec<_>>()
+        });
+        let tracker_config = TrackerConfig::for_profile(&profile);
+        let trackers = TeamColor::BOTH.map(|c| Tracker::new(c, &profile, tracker_config));
+        let mut game = Match {
+            config,
+            profile,
+            sim,
+            referee,
+            teams,
+            brains,
+            trackers,
+            perception_rng,
+            seen_resets: 0,
+            events: Vec::new(),
+            refused_commands: 0,
+        };
+        let events = game.referee.start(&mut game.sim);
+        game.events.extend(events);
+        Ok(game)
+    }
+
+    pub fn config(&self) -> &MatchConfig {
+        &self.config
+    }
+
+    pub fn profile(&self) -> &Profile {
+        &self.profile
+    }
+
+    pub fn time(&self) -> f64 {
+        self.sim.time()
+    }
+
+    pub fn duration(&self) -> f64 {
+        self.referee.duration()
+    }
+
+    pub fn is_finished(&self) -> bool {
+        self.referee.is_finished(self.sim.time())
+    }
+
+    pub fn referee(&self) -> &Referee {
+        &self.referee
+    }
+
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+
+    pub fn events(&self) -> &[MatchEvent] {
+        &self.events
+    }
+
+    pub fn team_name(&self, color: TeamColor) -> &'static str {
+        self.teams[color.index()].name()
+    }
+
+    /// Plays one camera frame: perceive, decide, act, simulate, referee.
+    pub fn step_frame(&mut self) {
+        let state = self.sim.state();
+        if self.referee.resets() != self.seen_resets {
+            // The referee placed robots and ball: the trackers know the start positions.
+            self.seen_resets = self.referee.resets();
+            let poses: Vec<(RobotId, Pose)> = state.robots.iter().map(|r| (r.id, r.pose)).collect();
+            for tracker in &mut self.trackers {
+                tracker.reset(state.t, &poses, Some(state.ball.position));
+            }
+        }
+        let models: [WorldModel; 2] = match self.config.perception {
+            Perception::Truth => TeamColor::BOTH.map(|c| {
+                WorldModel::from_truth(&state, &self.profile.field, c, self.referee.attack_sign(c))
+            }),
+            Perception::Detections => {
+                let frame = perception::detect(
+                    &state,
+                    &self.profile.field,
+                    &self.config.noise,
+                    &mut self.perception_rng,
+                );
+                let signs = TeamColor::BOTH.map(|c| self.referee.attack_sign(c));
+                let [blue, yellow] = &mut self.trackers;
+                [
+                    blue.update(&frame, signs[0]),
+                    yellow.update(&frame, signs[1]),
+                ]
+            }
+        };
+        for color in TeamColor::BOTH {
+            let model = &models[color.index()];
+            for (number, brain) in self.brains[color.index()].iter_mut().enumerate() {
+                let id = RobotId::new(color, number as u8);
+                let command = brain.decide(model);
+                if self.sim.command(id, command).is_err() {
+                    self.refused_commands += 1;
+                    let _ = self.sim.command(id, RobotCommand::STOP);
+                }
+            }
+        }
+        self.sim.step_frame();
+        let events = self.referee.update(&mut self.sim);
+        self.events.extend(events);
+    }
+
+    /// Plays to the end, calling `progress` with the simulation time after every frame.
+    pub fn run(mut self, mut progress: impl FnMut(f64)) -> MatchReport {
+        let started = Instant::now();
+        while !self.is_finished() {
+            self.step_frame();
+            progress(self.sim.time());
+            if self.config.realtime {
+                let ahead = self.sim.time() - started.elapsed().as_secs_f64();
+                if ahead > 0.0 {
+                    std::thread::sleep(Duration::from_secs_f64(ahead));
+                }
+            }
+        }
+        MatchReport::new(&self, started.elapsed().as_secs_f64())
+    }
+
+    pub fn refused_commands(&self) -> u64 {
+        self.refused_commands
+    }
+}

@@ -1,0 +1,17 @@
+//! The wiring of robosoccer: the paper's Figure 2 loop closed on one machine.
+//!
+//! The binary (`src/main.rs`) only parses arguments and calls into this library.
+//!
+//! # Layout
+//!
+//! - [`game`]: one match: simulator, referee, perception, one tracker and one set of
+//!   brains per team, frame by frame; and its report.
+//! - [`report`]: the match report as JSON and as a human summary.
+//! - [`bench`]: whole-pipeline speed figures (`robosoccer bench`).
+
+pub mod bench;
+pub mod game;
+pub mod report;
+
+pub use game::{Match, MatchConfig, MatchError, Perception};
+pub use report::MatchReport;

@@ -1,0 +1,273 @@
+//! The `robosoccer` command: argument parsing and wiring only; the work is in the
+//! library crates.
+
+use clap::builder::PossibleValuesParser;
+use clap::error::{ContextKind, ContextValue, ErrorKind};
+use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
+use field::FieldProfile;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use robosoccer::{bench, Match, MatchConfig, Perception};
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(
+    name = "robosoccer",
+    version,
+    about = "CMUnited-97 small-size robot soccer, simulated and SSL-ready"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Play one match headless and report it.
+    Match(MatchArgs),
+    /// Measure whole-pipeline speed: simulated seconds per wall second.
+    Bench(BenchArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PerceptionArg {
+    Truth,
+    Detections,
+}
+
+impl From<PerceptionArg> for Perception {
+    fn from(p: PerceptionArg) -> Self {
+        match p {
+            PerceptionArg::Truth => Perception::Truth,
+            PerceptionArg::Detections => Perception::Detections,
+        }
+    }
+}
+
+#[derive(Args)]
+struct MatchArgs {
+    /// Home team (plays blue, kicks off).
+    #[arg(long, default_value = "chaser", value_parser = PossibleValuesParser::new(team::TEAM_NAMES))]
+    home: String,
+    /// Away team (plays yellow).
+    #[arg(long, default_value = "chaser", value_parser = PossibleValuesParser::new(team::TEAM_NAMES))]
+    away: String,
+    /// Seed of every random choice: the same seed gives the same match.
+    #[arg(long, default_value_t = 1, value_parser = parse_seed)]
+    seed: u64,
+    /// Match length in seconds (default: the profile's, 600).
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true, value_parser = parse_duration)]
+    duration: Option<f64>,
+    /// Field profile.
+    #[arg(long, default_value = "robocup97", value_parser = PossibleValuesParser::new(FieldProfile::NAMES))]
+    field: String,
+    /// What the agents perceive.
+    #[arg(long, value_enum, default_value = "detections")]
+    perception: PerceptionArg,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    json: bool,
+    /// Pace the match to the wall clock.
+    #[arg(long)]
+    realtime: bool,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    #[arg(long, default_value = "chaser", value_parser = PossibleValuesParser::new(team::TEAM_NAMES))]
+    home: String,
+    #[arg(long, default_value = "chaser", value_parser = PossibleValuesParser::new(team::TEAM_NAMES))]
+    away: String,
+    #[arg(long, default_value_t = 1, value_parser = parse_seed)]
+    seed: u64,
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true, value_parser = parse_duration)]
+    duration: Option<f64>,
+    /// Print one JSON object per mode.
+    #[arg(long)]
+    json: bool,
+}
+
+fn parse_seed(s: &str) -> Result<u64, String> {
+    s.parse::<u64>()
+        .map_err(|_| format!("expected a whole number from 0 to {}", u64::MAX))
+}
+
+fn parse_duration(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(d) if d.is_finite() && d > 0.0 => Ok(d),
+        _ => Err("expected a positive number of seconds".to_string()),
+    }
+}
+
+/// One line for a parse error: what was wrong and, where there is a list, the choices.
+fn one_line(err: &clap::Error) -> String {
+    let arg = match err.get(ContextKind::InvalidArg) {
+        Some(ContextValue::String(s)) => s.clone(),
+        _ => String::new(),
+    };
+    let value = match err.get(ContextKind::InvalidValue) {
+        Some(ContextValue::String(s)) => s.clone(),
+        _ => String::new(),
+    };
+    match err.kind() {
+        ErrorKind::InvalidValue => {
+            let valid = match err.get(ContextKind::ValidValue) {
+                Some(ContextValue::Strings(v)) => v.join(", "),
+                _ => String::new(),
+            };
+            if valid.is_empty() {
+                format!("error: missing value for {arg}")
+            } else {
+                format!("error: invalid value '{value}' for {arg} (valid: {valid})")
+            }
+        }
+        ErrorKind::ValueValidation => {
+            let reason = std::error::Error::source(err)
+                .map(|e| e.to_string())
+                .unwrap_or_default();
+            format!("error: invalid value '{value}' for {arg}: {reason}")
+        }
+        ErrorKind::InvalidSubcommand => {
+            let valid: Vec<String> = Cli::command()
+                .get_subcommands()
+                .map(|c| c.get_name().to_string())
+                .collect();
+            let name = match err.get(ContextKind::InvalidSubcommand) {
+                Some(ContextValue::String(s)) => s.clone(),
+                _ => String::new(),
+            };
+            format!(
+                "error: unknown command '{name}' (valid: {})",
+                valid.join(", ")
+            )
+        }
+        _ => {
+            let text = err.render().to_string();
+            let first = text.lines().next().unwrap_or("error").to_string();
+            let valid = match err
+                .get(ContextKind::ValidSubcommand)
+                .or(err.get(ContextKind::SuggestedArg))
+            {
+                Some(ContextValue::Strings(v)) if !v.is_empty() => {
+                    format!(" (valid: {})", v.join(", "))
+                }
+                Some(ContextValue::String(s)) => format!(" (did you mean {s}?)"),
+                _ => String::new(),
+            };
+            format!("{first}{valid}")
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => {
+            if matches!(
+                err.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = err.print();
+                return if err.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                    ExitCode::from(2)
+                } else {
+                    ExitCode::SUCCESS
+                };
+            }
+            eprintln!("{}", one_line(&err));
+            return ExitCode::from(2);
+        }
+    };
+    match cli.command {
+        Command::Match(args) => play_match(args),
+        Command::Bench(args) => run_bench(args),
+    }
+}
+
+fn field_profile(name: &str) -> Result<FieldProfile, ExitCode> {
+    name.parse::<FieldProfile>().map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    })
+}
+
+fn play_match(args: MatchArgs) -> ExitCode {
+    let field = match field_profile(&args.field) {
+        Ok(f) => f,
+        Err(code) => return code,
+    };
+    let config = MatchConfig {
+        home: args.home,
+        away: args.away,
+        seed: args.seed,
+        duration: args.duration,
+        field,
+        perception: args.perception.into(),
+        realtime: args.realtime,
+        ..MatchConfig::default()
+    };
+    let game = match Match::new(config) {
+        Ok(game) => game,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    // A progress bar appears only on a terminal, and only for runs that last.
+    let bar = ProgressBar::with_draw_target(
+        Some((game.duration() * 1000.0) as u64),
+        ProgressDrawTarget::hidden(),
+    );
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {msg} simulated, {elapsed} elapsed")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let started = Instant::now();
+    let mut shown = false;
+    let report = game.run(|t| {
+        if !shown && started.elapsed().as_secs_f64() > 1.0 {
+            bar.set_draw_target(ProgressDrawTarget::stderr());
+            shown = true;
+        }
+        bar.set_position((t * 1000.0) as u64);
+        bar.set_message(format!("{t:.0} s"));
+    });
+    bar.finish_and_clear();
+    if args.json {
+        println!("{}", report.to_json());
+    } else {
+        println!("{}", report.summary());
+    }
+    ExitCode::SUCCESS
+}
+
+fn run_bench(args: BenchArgs) -> ExitCode {
+    let config = MatchConfig {
+        home: args.home,
+        away: args.away,
+        seed: args.seed,
+        duration: args.duration,
+        ..MatchConfig::default()
+    };
+    match bench::run(&config, &[Perception::Truth, Perception::Detections]) {
+        Ok(results) => {
+            for r in results {
+                if args.json {
+                    println!("{}", serde_json::to_string(&r).unwrap_or_default());
+                } else {
+                    println!(
+                        "{:<10} {} vs {}: {:.0} s simulated in {:.3} s: {:.0} simulated s per wall s ({:.3} s per 600 s match)",
+                        r.perception, r.home, r.away, r.sim_time_s, r.wall_time_s, r.speed, r.wall_s_per_600s_match
+                    );
+                }
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

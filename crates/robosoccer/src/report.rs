@@ -1,0 +1,190 @@
+//! The match report: one JSON object (`--json`) or a short summary for a person.
+
+use crate::game::Match;
+use field::TeamColor;
+use serde::Serialize;
+use serde_json::Value;
+use sim::{MatchEvent, MatchEventKind, TeamStats};
+use std::fmt::Write;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Score {
+    pub home: u32,
+    pub away: u32,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Stats {
+    pub home: TeamStats,
+    pub away: TeamStats,
+}
+
+/// Everything `robosoccer match` reports. Home is blue, away is yellow.
+#[derive(Debug, Clone, Serialize)]
+pub struct MatchReport {
+    pub home: String,
+    pub away: String,
+    pub seed: u64,
+    pub field: String,
+    pub perception: String,
+    pub duration_s: f64,
+    pub score: Score,
+    /// Events in time order; in JSON a `team` is `"home"` or `"away"`.
+    #[serde(serialize_with = "events_by_side")]
+    pub events: Vec<MatchEvent>,
+    pub stats: Stats,
+    pub sim_time_s: f64,
+    pub wall_time_s: f64,
+}
+
+/// Serialises events with each team colour written as its side.
+fn events_by_side<S: serde::Serializer>(
+    events: &[MatchEvent],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = serializer.serialize_seq(Some(events.len()))?;
+    for event in events {
+        let mut value = serde_json::to_value(event).map_err(serde::ser::Error::custom)?;
+        if let Some(team) = value.get_mut("team") {
+            let side = if team.as_str() == Some("blue") {
+                "home"
+            } else {
+                "away"
+            };
+            *team = Value::from(side);
+        }
+        seq.serialize_element(&value)?;
+    }
+    seq.end()
+}
+
+/// "home" for blue, "away" for yellow.
+pub fn side_name(color: TeamColor) -> &'static str {
+    match color {
+        TeamColor::Blue => "home",
+        TeamColor::Yellow => "away",
+    }
+}
+
+impl MatchReport {
+    pub fn new(game: &Match, wall_time_s: f64) -> MatchReport {
+        let referee = game.referee();
+        let events = game.events().to_vec();
+        MatchReport {
+            home: game.config().home.clone(),
+            away: game.config().away.clone(),
+            seed: game.config().seed,
+            field: game.config().field.name().to_string(),
+            perception: game.config().perception.name().to_string(),
+            duration_s: game.duration(),
+            score: Score {
+                home: referee.score(TeamColor::Blue),
+                away: referee.score(TeamColor::Yellow),
+            },
+            events,
+            stats: Stats {
+                home: *referee.stats(TeamColor::Blue),
+                away: *referee.stats(TeamColor::Yellow),
+            },
+            sim_time_s: game.time(),
+            wall_time_s,
+        }
+    }
+
+    /// The report as one line of JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+
+    /// A few lines for a person: score, goals, key figures.
+    pub fn summary(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "{} {} - {} {}    ({}, {}, seed {}, {:.0} s)",
+            self.home,
+            self.score.home,
+            self.score.away,
+            self.away,
+            self.field,
+            self.perception,
+            self.seed,
+            self.duration_s
+        );
+        let name = |color: TeamColor| match color {
+            TeamColor::Blue => self.home.as_str(),
+            TeamColor::Yellow => self.away.as_str(),
+        };
+        let (mut stuck, mut out_of_play) = (0, 0);
+        for event in &self.events {
+            match &event.kind {
+                MatchEventKind::Goal {
+                    team,
+                    scorer,
+                    own_goal,
+                } => {
+                    let who = match (scorer, own_goal) {
+                        (Some(n), _) => format!("robot {n}"),
+                        (None, true) => "own goal".to_string(),
+                        (None, false) => "untouched".to_string(),
+                    };
+                    let _ = writeln!(
+                        out,
+                        "  goal  {:6.1} s  {} ({}), {}",
+                        event.t,
+                        name(*team),
+                        side_name(*team),
+                        who
+                    );
+                }
+                MatchEventKind::StuckBall { .. } => stuck += 1,
+                MatchEventKind::BallOut { .. } => out_of_play += 1,
+                _ => {}
+            }
+        }
+        let (h, a) = (&self.stats.home, &self.stats.away);
+        let possession = h.possession_s + a.possession_s;
+        let pct = |p: f64| {
+            if possession > 0.0 {
+                100.0 * p / possession
+            } else {
+                0.0
+            }
+        };
+        let _ = writeln!(out, "  {:<18} {:>9} {:>9}", "", "home", "away");
+        let _ = writeln!(out, "  {:<18} {:>9} {:>9}", "touches", h.touches, a.touches);
+        let _ = writeln!(
+            out,
+            "  {:<18} {:>9} {:>9}",
+            "passes completed", h.passes_completed, a.passes_completed
+        );
+        let _ = writeln!(
+            out,
+            "  {:<18} {:>8.0}% {:>8.0}%",
+            "possession",
+            pct(h.possession_s),
+            pct(a.possession_s)
+        );
+        let _ = writeln!(
+            out,
+            "  {:<18} {:>9.0} {:>9.0}",
+            "distance (m)", h.distance_m, a.distance_m
+        );
+        let _ = writeln!(
+            out,
+            "  restarts: {stuck} stuck ball, {out_of_play} out of play"
+        );
+        let speed = if self.wall_time_s > 0.0 {
+            self.sim_time_s / self.wall_time_s
+        } else {
+            0.0
+        };
+        let _ = write!(
+            out,
+            "  played {:.0} s in {:.2} s of wall time ({:.0}x real time)",
+            self.sim_time_s, self.wall_time_s, speed
+        );
+        out
+    }
+}

@@ -1,0 +1,153 @@
+//! Whole matches through the `robosoccer` binary, as a user runs them.
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn robosoccer(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_robosoccer"))
+        .args(args)
+        .output()
+        .expect("the robosoccer binary runs")
+}
+
+fn json_match(args: &[&str]) -> Value {
+    let mut all = vec!["match", "--json"];
+    all.extend_from_slice(args);
+    let out = robosoccer(&all);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+#[test]
+fn chaser_beats_idle_and_the_same_seed_replays_the_same_match() {
+    let a = json_match(&["--home", "chaser", "--away", "idle", "--seed", "5"]);
+    let score = &a["score"];
+    assert!(
+        score["home"].as_u64() > score["away"].as_u64(),
+        "chaser must be ahead: {score}"
+    );
+    assert_eq!(a["duration_s"], 600.0);
+    assert!(a["sim_time_s"].as_f64().unwrap() >= 600.0 - 1e-6);
+    let goals: Vec<&Value> = a["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["kind"] == "goal")
+        .collect();
+    assert_eq!(
+        goals.len() as u64,
+        score["home"].as_u64().unwrap() + score["away"].as_u64().unwrap()
+    );
+    for goal in &goals {
+        assert!(goal["team"] == "home" || goal["team"] == "away");
+        assert!(goal["scorer"].is_null() || goal["scorer"].is_u64());
+    }
+    assert!(a["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|e| e["kind"] == "half_time"));
+
+    let mut b = json_match(&["--home", "chaser", "--away", "idle", "--seed", "5"]);
+    let mut a = a;
+    a.as_object_mut().unwrap().remove("wall_time_s");
+    b.as_object_mut().unwrap().remove("wall_time_s");
+    assert_eq!(a, b, "same seed, same match");
+
+    let mut c = json_match(&["--home", "chaser", "--away", "idle", "--seed", "6"]);
+    c.as_object_mut().unwrap().remove("wall_time_s");
+    assert_ne!(a["events"], c["events"], "another seed, another match");
+}
+
+#[test]
+fn every_field_profile_and_perception_mode_plays() {
+    for field in ["robocup97", "ssl-b", "ssl-a"] {
+        for perception in ["truth", "detections"] {
+            let report = json_match(&[
+                "--field",
+                field,
+                "--perception",
+                perception,
+                "--duration",
+                "20",
+            ]);
+            assert_eq!(report["field"], field);
+            assert_eq!(report["perception"], perception);
+            assert!((report["sim_time_s"].as_f64().unwrap() - 20.0).abs() < 0.05);
+            let kickoffs = report["events"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|e| e["kind"] == "kickoff")
+                .count();
+            assert!(kickoffs >= 2, "the first kick-off and the second half's");
+        }
+    }
+}
+
+#[test]
+fn the_summary_names_the_score_and_the_speed() {
+    let out = robosoccer(&[
+        "match",
+        "--home",
+        "idle",
+        "--away",
+        "idle",
+        "--duration",
+        "5",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.starts_with("idle 0 - 0 idle"), "{text}");
+    assert!(text.contains("real time"), "{text}");
+}
+
+/// A bad flag: exit code 2, one line on stderr that names the valid choices, no panic.
+fn assert_refused(args: &[&str], expected: &[&str]) {
+    let out = robosoccer(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "{args:?}: one line, got {stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for word in expected {
+        assert!(
+            stderr.contains(word),
+            "{args:?}: '{word}' missing from {stderr}"
+        );
+    }
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn bad_input_is_refused_with_one_clear_line() {
+    assert_refused(
+        &["match", "--home", "brazil"],
+        &["brazil", "idle", "chaser"],
+    );
+    assert_refused(
+        &["match", "--away", "brazil"],
+        &["brazil", "idle", "chaser"],
+    );
+    assert_refused(
+        &["match", "--field", "mars"],
+        &["mars", "robocup97", "ssl-b", "ssl-a"],
+    );
+    assert_refused(
+        &["match", "--perception", "telepathy"],
+        &["telepathy", "truth", "detections"],
+    );
+    assert_refused(&["match", "--duration", "-5"], &["-5", "positive"]);
+    assert_refused(&["match", "--duration", "soon"], &["soon", "positive"]);
+    assert_refused(&["match", "--seed", "lucky"], &["lucky", "whole number"]);
+    assert_refused(&["match", "--seed", "-1"], &["-1"]);
+    assert_refused(&["match", "--frobnicate"], &["--frobnicate"]);
+    assert_refused(&["kickabout"], &["kickabout"]);
+}

@@ -1,0 +1,122 @@
+//! Reactive non-holonomic control (paper section 4.1, "Non-holonomic path generation").
+//!
+//! The paper gives, for the target at angle `theta` relative to the heading,
+//! `(v, theta_dot) = (alpha sin theta, beta cos theta)` when `|theta| < pi/4` or
+//! `|theta| > 3pi/4`, and `(0, sgn(theta) beta_0)` otherwise. Read literally, a target
+//! straight ahead (`theta = 0`) would give no forward speed and full rotation, which
+//! cannot be what the text describes ("the control rules allow for both forward and
+//! backward movements, whichever one is most efficient"). The law the text describes is:
+//!
+//! - speed following `cos theta`: `v = alpha cos theta`, positive (forwards) for a target
+//!   ahead, negative (backwards) for a target behind: heading independence;
+//! - a turn that brings the nearer *end* onto the target: the angle of the target from
+//!   the nearer end is `theta` when driving forwards and `theta - pi` (normalised) when
+//!   driving backwards, and `sin(theta - pi) = -sin theta`, so
+//!   `theta_dot = beta sin theta sgn(cos theta)`. Near the target direction this is a
+//!   proportional turn towards it for either end, so both directions are stable.
+//!
+//! In the dead zone (`pi/4 <= |theta| <= 3pi/4`) the robot turns in place, towards the
+//! nearer end. Go-to-point adds a slow-down near the target and an arrival tolerance.
+
+use field::{normalize_angle, Pose, RobotCommand, Vec2};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{FRAC_PI_4, PI};
+
+/// Gains of the reactive controller.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ControlGains {
+    /// Base translational velocity `alpha`, mm/s.
+    pub alpha: f64,
+    /// Base rotational velocity `beta`, rad/s.
+    pub beta: f64,
+    /// In-place rotational velocity `beta_0`, rad/s.
+    pub beta0: f64,
+    /// Distance from the target below which the robot slows down, mm.
+    pub slow_radius: f64,
+    /// Distance from the target at which it has arrived, mm.
+    pub arrival_tolerance: f64,
+}
+
+impl Default for ControlGains {
+    fn default() -> Self {
+        ControlGains {
+            alpha: 900.0,
+            beta: 8.0,
+            beta0: 6.0,
+            slow_radius: 200.0,
+            arrival_tolerance: 10.0,
+        }
+    }
+}
+
+/// The paper's control law for a target at angle `theta` from the heading:
+/// (translational, rotational) velocity.
+pub fn reactive_velocity(theta: f64, gains: &ControlGains) -> (f64, f64) {
+    let theta = normalize_angle(theta);
+    if theta.abs() < FRAC_PI_4 || theta.abs() > 3.0 * FRAC_PI_4 {
+        let c = theta.cos();
+        (gains.alpha * c, gains.beta * theta.sin() * c.signum())
+    } else {
+        // Turn in place towards whichever end is nearer: the front for |theta| < pi/2.
+        let towards_front = theta.abs() < PI / 2.0;
+        let sign = if towards_front {
+            theta.signum()
+        } else {
+            -theta.signum()
+        };
+        (0.0, sign * gains.beta0)
+    }
+}
+
+/// Drives from `pose` to `target`, slowing down within the slow radius and stopping
+/// within the arrival tolerance.
+pub fn go_to_point(pose: &Pose, target: Vec2, gains: &ControlGains) -> RobotCommand {
+    let to_target = target - pose.position;
+    let distance = to_target.norm();
+    if !distance.is_finite() || distance <= gains.arrival_tolerance {
+        return RobotCommand::STOP;
+    }
+    let theta = normalize_angle(to_target.y.atan2(to_target.x) - pose.heading);
+    let (v, omega) = reactive_velocity(theta, gains);
+    let scale = (distance / gains.slow_radius).min(1.0);
+    RobotCommand::Velocity {
+        v: v * scale.max(0.15),
+        omega,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_target_ahead_gives_full_forward_speed() {
+        let g = ControlGains::default();
+        let (v, w) = reactive_velocity(0.0, &g);
+        assert_eq!(v, g.alpha);
+        assert_eq!(w, 0.0);
+    }
+
+    #[test]
+    fn a_target_behind_drives_backwards_turning_the_rear_onto_it() {
+        let g = ControlGains::default();
+        // Target behind and slightly to the left (counter-clockwise of the rear's
+        // direction would be theta > pi, i.e. theta = -(pi - 0.1)).
+        let (v, w) = reactive_velocity(PI - 0.1, &g);
+        assert!(v < -0.99 * g.alpha);
+        // The rear points at pi; the target at pi - 0.1 is clockwise of it.
+        assert!(w < 0.0);
+        let (v, w) = reactive_velocity(-(PI - 0.1), &g);
+        assert!(v < 0.0 && w > 0.0);
+    }
+
+    #[test]
+    fn a_target_to_the_side_turns_in_place() {
+        let g = ControlGains::default();
+        assert_eq!(reactive_velocity(PI / 2.0 - 0.1, &g), (0.0, g.beta0));
+        assert_eq!(reactive_velocity(-(PI / 2.0 - 0.1), &g), (0.0, -g.beta0));
+        // Past the side, the rear is nearer: turn the rear towards the target.
+        assert_eq!(reactive_velocity(PI / 2.0 + 0.1, &g), (0.0, -g.beta0));
+    }
+}

@@ -1,0 +1,99 @@
+//! The chaser team: every robot drives at the ball and pushes it towards the opponent
+//! goal, with no goalkeeper and no obstacle avoidance. This is the "chaos" the paper's
+//! section 4.2 says would result without a team structure, and the baseline the
+//! CMUnited-97 team is measured against.
+
+use crate::{Brain, Team};
+use field::{Profile, RobotCommand, RobotFrame, Vec2};
+use skills::{go_to_point, ControlGains};
+use tracking::WorldModel;
+
+pub struct Chaser;
+
+struct ChaserBrain {
+    number: u8,
+    gains: ControlGains,
+    ball_radius: f64,
+}
+
+impl Team for Chaser {
+    fn name(&self) -> &'static str {
+        "chaser"
+    }
+
+    fn brain(&self, number: u8, profile: &Profile) -> Box<dyn Brain> {
+        Box::new(ChaserBrain {
+            number,
+            gains: ControlGains::default(),
+            ball_radius: profile.ball.radius(),
+        })
+    }
+}
+
+impl Brain for ChaserBrain {
+    fn decide(&mut self, world: &WorldModel) -> RobotCommand {
+        let (Some(me), Some(ball)) = (world.robot(self.number), world.ball) else {
+            return RobotCommand::STOP;
+        };
+        let Some(heading) = me.heading else {
+            return RobotCommand::STOP;
+        };
+        let pose = field::Pose {
+            position: me.position,
+            heading,
+        };
+        let target = push_target(
+            me.position,
+            ball.position,
+            world.opponent_goal(),
+            self.ball_radius,
+        );
+        go_to_point(&pose, target, &self.gains)
+    }
+}
+
+/// Where to drive to push the ball at `ball` towards `goal`: through the ball when
+/// behind it, to a point behind it otherwise, around it when it is in the way.
+fn push_target(me: Vec2, ball: Vec2, goal: Vec2, ball_radius: f64) -> Vec2 {
+    let to_goal = goal - ball;
+    let u = if to_goal.norm() > 1e-6 {
+        to_goal.normalize()
+    } else {
+        Vec2::new(1.0, 0.0)
+    };
+    let reach = RobotFrame::Base.length() / 2.0 + ball_radius;
+    let rel = me - ball;
+    let along = rel.dot(&u);
+    let lateral = rel.x * u.y - rel.y * u.x;
+    if along < -0.5 * reach && lateral.abs() < 0.4 * reach {
+        // Behind the ball and lined up: drive through it.
+        return ball + u * 300.0;
+    }
+    let behind = ball - u * (reach + 50.0);
+    if along > -reach && lateral.abs() < reach + 30.0 {
+        // On the wrong side with the ball in the way: go round it on our side.
+        let side = Vec2::new(-u.y, u.x) * if lateral >= 0.0 { -1.0 } else { 1.0 };
+        return ball + side * (reach + 60.0) - u * reach;
+    }
+    behind
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lined_up_behind_the_ball_it_drives_through_it() {
+        let goal = Vec2::new(1370.0, 0.0);
+        let target = push_target(Vec2::new(-100.0, 0.0), Vec2::zeros(), goal, 21.0);
+        assert!(target.x > 0.0 && target.y.abs() < 1e-9);
+    }
+
+    #[test]
+    fn in_front_of_the_ball_it_goes_round_it() {
+        let goal = Vec2::new(1370.0, 0.0);
+        let target = push_target(Vec2::new(80.0, 5.0), Vec2::zeros(), goal, 21.0);
+        // Goes to the side it is already on, not through the ball.
+        assert!(target.y > 60.0, "{target:?}");
+    }
+}
