@@ -1,7 +1,7 @@
 //! The static geometry of a field profile: walls, corner pieces and open goal boxes.
 
 use field::{Boundary, Field};
-use rapier2d_f64::prelude::*;
+use rapier2d::prelude::*;
 
 /// Wall thickness, mm. Thick enough that nothing tunnels through at these speeds.
 const WALL_THICKNESS: f64 = 100.0;
@@ -98,18 +98,18 @@ pub(crate) fn build(world: &mut PhysicsWorld, field: &Field, scale: f64, restitu
         let hy = (b.max[1] - b.min[1]) / 2.0 * scale;
         let cx = (b.max[0] + b.min[0]) / 2.0 * scale;
         let cy = (b.max[1] + b.min[1]) / 2.0 * scale;
-        let collider = ColliderBuilder::cuboid(hx, hy)
-            .translation(Vector::new(cx, cy))
-            .restitution(restitution)
+        let collider = ColliderBuilder::cuboid(hx as Real, hy as Real)
+            .translation(Vector::new(cx as Real, cy as Real))
+            .restitution(restitution as Real)
             .friction(0.2);
         world
             .colliders
             .insert_with_parent(collider, body, &mut world.bodies);
     }
     for t in triangles {
-        let p = |i: usize| Vector::new(t[i][0] * scale, t[i][1] * scale);
+        let p = |i: usize| Vector::new((t[i][0] * scale) as Real, (t[i][1] * scale) as Real);
         let collider = ColliderBuilder::triangle(p(0), p(1), p(2))
-            .restitution(restitution)
+            .restitution(restitution as Real)
             .friction(0.2);
         world
             .colliders

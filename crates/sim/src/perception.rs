@@ -51,7 +51,8 @@ pub fn detect<R: Rng>(
     let miss = noise.miss_rate.clamp(0.0, 1.0);
     let mut frame = DetectionFrame {
         t: state.t,
-        ..Default::default()
+        balls: Vec::with_capacity(1 + noise.spurious_per_frame as usize / 2),
+        robots: Vec::with_capacity(state.robots.len() + noise.spurious_per_frame as usize),
     };
     if rng.random::<f64>() >= miss {
         frame.balls.push(BallDetection {

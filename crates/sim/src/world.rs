@@ -10,11 +10,21 @@ use field::{
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use rapier2d_f64::prelude::*;
+use rapier2d::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// mm -> m.
 const SCALE: f64 = 0.001;
+
+/// Millimetres (or mm/s) to physics units.
+fn phys(mm: f64) -> Real {
+    (mm * SCALE) as Real
+}
+
+/// Physics units to millimetres (or mm/s).
+fn mm(physics: Real) -> f64 {
+    physics as f64 / SCALE
+}
 
 /// Tuning of the simulator (not facts of the world: those are in the profile).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -93,7 +103,7 @@ impl Simulator {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
-        world.integration_parameters.dt = 1.0 / config.physics_rate;
+        world.integration_parameters.dt = (1.0 / config.physics_rate) as Real;
         world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
         arena::build(
             &mut world,
@@ -105,9 +115,9 @@ impl Simulator {
         let ball = &profile.ball;
         let (ball_body, ball_collider) = world.insert(
             RigidBodyBuilder::dynamic().lock_rotations(),
-            ColliderBuilder::ball(ball.radius() * SCALE)
-                .mass(ball.mass)
-                .restitution(ball.wall_restitution)
+            ColliderBuilder::ball((ball.radius() * SCALE) as Real)
+                .mass(ball.mass as Real)
+                .restitution(ball.wall_restitution as Real)
                 .restitution_combine_rule(CoefficientCombineRule::Min)
                 .friction(0.1),
         );
@@ -120,11 +130,11 @@ impl Simulator {
                 let (body, collider) = world.insert(
                     RigidBodyBuilder::dynamic(),
                     ColliderBuilder::cuboid(
-                        frame.length() / 2.0 * SCALE,
-                        frame.width() / 2.0 * SCALE,
+                        (frame.length() / 2.0 * SCALE) as Real,
+                        (frame.width() / 2.0 * SCALE) as Real,
                     )
-                    .mass(profile.robot.mass)
-                    .restitution(profile.ball.robot_restitution)
+                    .mass(profile.robot.mass as Real)
+                    .restitution(profile.ball.robot_restitution as Real)
                     .restitution_combine_rule(CoefficientCombineRule::Min)
                     .friction(0.3),
                 );
@@ -206,8 +216,8 @@ impl Simulator {
         if let Some(body) = self.world.bodies.get_mut(robot.body) {
             body.set_position(
                 Pose2::new(
-                    Vector::new(pose.position.x * SCALE, pose.position.y * SCALE),
-                    pose.heading,
+                    Vector::new(phys(pose.position.x), phys(pose.position.y)),
+                    pose.heading as Real,
                 ),
                 true,
             );
@@ -219,8 +229,8 @@ impl Simulator {
     /// Puts the ball at `position` moving at `velocity` (mm, mm/s), rolling.
     pub fn place_ball(&mut self, position: Vec2, velocity: Vec2) {
         if let Some(body) = self.world.bodies.get_mut(self.ball_body) {
-            body.set_translation(Vector::new(position.x * SCALE, position.y * SCALE), true);
-            body.set_linvel(Vector::new(velocity.x * SCALE, velocity.y * SCALE), true);
+            body.set_translation(Vector::new(phys(position.x), phys(position.y)), true);
+            body.set_linvel(Vector::new(phys(velocity.x), phys(velocity.y)), true);
         }
         self.ball_motion.place([velocity.x, velocity.y]);
     }
@@ -255,27 +265,28 @@ impl Simulator {
             let Some(body) = self.world.bodies.get_mut(robot.body) else {
                 continue;
             };
-            let heading = body.rotation().angle();
+            let heading = body.rotation().angle() as f64;
             let (c, s) = (heading.cos(), heading.sin());
             let v = body.linvel();
-            let forward = v.x * c + v.y * s;
-            let lateral = -v.x * s + v.y * c;
-            let mass = body.mass();
-            let inertia = body.mass_properties().effective_angular_inertia();
+            let (vx, vy) = (v.x as f64, v.y as f64);
+            let forward = vx * c + vy * s;
+            let lateral = -vx * s + vy * c;
+            let mass = body.mass() as f64;
+            let inertia = body.mass_properties().effective_angular_inertia() as f64;
             let impulse = robot.drive.step(
                 &model,
                 now,
                 dt,
-                (forward, lateral, body.angvel()),
+                (forward, lateral, body.angvel() as f64),
                 mass,
                 inertia,
             );
             let linear = Vector::new(
-                impulse.forward * c - impulse.lateral * s,
-                impulse.forward * s + impulse.lateral * c,
+                (impulse.forward * c - impulse.lateral * s) as Real,
+                (impulse.forward * s + impulse.lateral * c) as Real,
             );
             body.apply_impulse(linear, true);
-            body.apply_torque_impulse(impulse.angular, true);
+            body.apply_torque_impulse(impulse.angular as Real, true);
         }
         self.world.step();
         self.steps += 1;
@@ -284,8 +295,8 @@ impl Simulator {
             let v = ball.linvel();
             let out = self
                 .ball_motion
-                .step(&self.profile.ball, [v.x / SCALE, v.y / SCALE], dt);
-            ball.set_linvel(Vector::new(out[0] * SCALE, out[1] * SCALE), true);
+                .step(&self.profile.ball, [mm(v.x), mm(v.y)], dt);
+            ball.set_linvel(Vector::new(phys(out[0]), phys(out[1])), true);
         }
         let ball_position = self.ball_position();
         let t = self.time();
@@ -310,7 +321,7 @@ impl Simulator {
         self.world
             .bodies
             .get(self.ball_body)
-            .map(|b| Vec2::new(b.translation().x / SCALE, b.translation().y / SCALE))
+            .map(|b| Vec2::new(mm(b.translation().x), mm(b.translation().y)))
             .unwrap_or_else(Vec2::zeros)
     }
 
@@ -331,8 +342,8 @@ impl Simulator {
             .bodies
             .get(self.ball_body)
             .map(|b| BallState {
-                position: Vec2::new(b.translation().x / SCALE, b.translation().y / SCALE),
-                velocity: Vec2::new(b.linvel().x / SCALE, b.linvel().y / SCALE),
+                position: Vec2::new(mm(b.translation().x), mm(b.translation().y)),
+                velocity: Vec2::new(mm(b.linvel().x), mm(b.linvel().y)),
             })
             .unwrap_or(BallState {
                 position: Vec2::zeros(),
@@ -346,12 +357,12 @@ impl Simulator {
                 Some(RobotState {
                     id: r.id,
                     pose: Pose::new(
-                        b.translation().x / SCALE,
-                        b.translation().y / SCALE,
-                        b.rotation().angle(),
+                        mm(b.translation().x),
+                        mm(b.translation().y),
+                        b.rotation().angle() as f64,
                     ),
-                    velocity: Vec2::new(b.linvel().x / SCALE, b.linvel().y / SCALE),
-                    angular_velocity: b.angvel(),
+                    velocity: Vec2::new(mm(b.linvel().x), mm(b.linvel().y)),
+                    angular_velocity: b.angvel() as f64,
                     frame: r.frame,
                 })
             })

@@ -168,8 +168,12 @@ fn a_ball_pushed_into_the_goal_counts_once_and_resets_to_kick_off() {
                     kickoffs += 1;
                     assert_eq!(team, TeamColor::Yellow, "the conceding team kicks off");
                     let state = sim.state();
-                    assert_eq!(state.ball.position, Vec2::zeros());
-                    assert_eq!(state.robots[0].pose.position, kickoff(false)[0].position);
+                    assert!(state.ball.position.norm() < 0.1);
+                    let placed = state.robots[0].pose.position;
+                    assert!(
+                        (placed - kickoff(false)[0].position).norm() < 0.1,
+                        "{placed:?}"
+                    );
                 }
                 _ => {}
             }

@@ -14,12 +14,23 @@ pub fn greedy_associate(
     detections: &[Vec2],
     max_distance: f64,
 ) -> Vec<Option<usize>> {
+    greedy_associate_within(previous, detections, |_| max_distance)
+}
+
+/// [`greedy_associate`] with a bound of its own for each previous position.
+pub fn greedy_associate_within(
+    previous: &[Vec2],
+    detections: &[Vec2],
+    max_distance: impl Fn(usize) -> f64,
+) -> Vec<Option<usize>> {
     let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
     for (i, p) in previous.iter().enumerate() {
+        let bound2 = max_distance(i).powi(2);
         for (j, d) in detections.iter().enumerate() {
-            let distance = (p - d).norm();
-            if distance <= max_distance {
-                pairs.push((distance, i, j));
+            // Squared distances order pairs the same way, without the square roots.
+            let distance2 = (p - d).norm_squared();
+            if distance2 <= bound2 {
+                pairs.push((distance2, i, j));
             }
         }
     }

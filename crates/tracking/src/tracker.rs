@@ -3,7 +3,7 @@
 //! position, confirming a new ball over a few consecutive frames so that spurious
 //! detections never become the ball.
 
-use crate::association::greedy_associate;
+use crate::association::greedy_associate_within;
 use crate::world_model::{BallEstimate, RobotEstimate, WorldModel};
 use field::{DetectionFrame, Field, Pose, Profile, RobotId, TeamColor, Vec2};
 use serde::{Deserialize, Serialize};
@@ -151,46 +151,38 @@ impl Tracker {
     }
 
     fn update_robots(&mut self, frame: &DetectionFrame, team: TeamColor, t: f64) {
-        let detections: Vec<_> = frame.robots.iter().filter(|d| d.team == team).collect();
-        let points: Vec<Vec2> = detections.iter().map(|d| Vec2::new(d.x, d.y)).collect();
+        let (points, headings): (Vec<Vec2>, Vec<Option<f64>>) = frame
+            .robots
+            .iter()
+            .filter(|d| d.team == team)
+            .map(|d| (Vec2::new(d.x, d.y), d.orientation_rad))
+            .unzip();
+        let config = self.config;
+        let period = self.frame_period;
         let tracks: Vec<usize> = (0..self.robots.len())
             .filter(|&i| self.robots[i].id.team == team)
             .collect();
-        let config = self.config;
-        let period = self.frame_period;
-        let (anchors, bound): (Vec<Vec2>, f64) = match config.association {
-            Association::Greedy => (
-                tracks.iter().map(|&i| self.robots[i].position).collect(),
-                config.max_displacement,
-            ),
+        let unseen_frames = |r: &RobotTrack| ((t - r.last_seen) / period).round().max(1.0);
+        let anchors: Vec<Vec2> = tracks
+            .iter()
+            .map(|&i| {
+                let r = &self.robots[i];
+                match config.association {
+                    Association::Greedy => r.position,
+                    Association::Gated => r.position + r.velocity * (t - r.last_seen),
+                }
+            })
+            .collect();
+        let matches = greedy_associate_within(&anchors, &points, |k| match config.association {
+            Association::Greedy => config.max_displacement,
+            // A robot unseen for n frames may have gone n times as far.
             Association::Gated => {
-                // The bound grows with the longest time any track has gone unseen; a
-                // track's own anchor moves with its velocity.
-                let anchors = tracks
-                    .iter()
-                    .map(|&i| {
-                        let r = &self.robots[i];
-                        r.position + r.velocity * (t - r.last_seen)
-                    })
-                    .collect();
-                let unseen = tracks
-                    .iter()
-                    .map(|&i| ((t - self.robots[i].last_seen) / period).round().max(1.0))
-                    .fold(1.0, f64::max);
-                (anchors, config.max_displacement * unseen.min(10.0))
+                config.max_displacement * unseen_frames(&self.robots[tracks[k]]).min(10.0)
             }
-        };
-        let matches = greedy_associate(&anchors, &points, bound);
+        });
         for (k, &i) in tracks.iter().enumerate() {
             let Some(j) = matches[k] else { continue };
             let track = &mut self.robots[i];
-            if config.association == Association::Gated {
-                // With a grown bound, check this track's own reach.
-                let unseen = ((t - track.last_seen) / period).round().max(1.0);
-                if (anchors[k] - points[j]).norm() > config.max_displacement * unseen {
-                    continue;
-                }
-            }
             let dt = t - track.last_seen;
             if dt > 0.0 {
                 let measured = (points[j] - track.position) / dt;
@@ -198,7 +190,7 @@ impl Tracker {
             }
             track.position = points[j];
             if track.id.team == self.team {
-                if let Some(h) = detections[j].orientation_rad {
+                if let Some(h) = headings[j] {
                     track.heading = Some(h);
                 }
             }
