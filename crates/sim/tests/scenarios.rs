@@ -228,3 +228,89 @@ fn non_finite_commands_are_refused() {
         .command(RobotId::new(TeamColor::Yellow, 3), RobotCommand::STOP)
         .is_err());
 }
+
+/// Two blue robots and a referee with default kick-off positions (not used: the test
+/// places everything itself).
+fn two_robot_match(p: &Profile) -> (Simulator, Referee) {
+    let frames = [RobotFrame::Base, RobotFrame::Base];
+    let mut sim = Simulator::new(p, [&frames[..], &[]], SimConfig::default(), 11);
+    let kickoff = |kicking: bool| p.default_kickoff_positions(2, kicking);
+    let mut referee = Referee::new(
+        p,
+        600.0,
+        [[kickoff(false), kickoff(true)], [vec![], vec![]]],
+    );
+    referee.start(&mut sim);
+    (sim, referee)
+}
+
+#[test]
+fn a_touch_followed_by_a_teammates_touch_is_a_completed_pass() {
+    let p = profile();
+    let (mut sim, mut referee) = two_robot_match(&p);
+    sim.place_robot(blue(0), Pose::new(-400.0, 0.0, 0.0))
+        .unwrap();
+    sim.place_robot(blue(1), Pose::new(400.0, 0.0, 0.0))
+        .unwrap();
+    sim.place_ball(Vec2::new(-300.0, 0.0), Vec2::zeros());
+    let mut passes = Vec::new();
+    for frame in 0..(30 * 4) {
+        // Robot 0 knocks the ball towards robot 1, then backs off.
+        let v = if frame < 10 { 900.0 } else { -200.0 };
+        sim.command(blue(0), RobotCommand::Velocity { v, omega: 0.0 })
+            .unwrap();
+        sim.command(blue(1), RobotCommand::STOP).unwrap();
+        sim.step_frame();
+        for event in referee.update(&mut sim) {
+            if let MatchEventKind::Pass {
+                from,
+                to,
+                completed,
+                distance_mm,
+                ..
+            } = event.kind
+            {
+                passes.push((from, to, completed, distance_mm));
+            }
+        }
+    }
+    assert_eq!(passes.len(), 1, "{passes:?}");
+    let (from, to, completed, distance) = passes[0];
+    assert_eq!((from, to, completed), (0, 1, true));
+    assert!(distance > 500.0, "{distance}");
+    assert_eq!(referee.stats(TeamColor::Blue).passes_completed, 1);
+}
+
+#[test]
+fn a_ball_that_does_not_move_for_ten_seconds_is_placed_on_the_centre_line() {
+    let p = profile();
+    let (mut sim, mut referee) = two_robot_match(&p);
+    sim.place_robot(blue(0), Pose::new(-1000.0, 300.0, 0.0))
+        .unwrap();
+    sim.place_robot(blue(1), Pose::new(0.0, 250.0, 0.0))
+        .unwrap();
+    sim.place_ball(Vec2::new(900.0, 250.0), Vec2::zeros());
+    let mut stuck = Vec::new();
+    for _ in 0..(30 * 12) {
+        sim.step_frame();
+        for event in referee.update(&mut sim) {
+            if let MatchEventKind::StuckBall { x, y } = event.kind {
+                stuck.push((event.t, x, y));
+            }
+        }
+    }
+    assert_eq!(stuck.len(), 1, "{stuck:?}");
+    let (t, x, y) = stuck[0];
+    assert!((t - p.rules.stuck_ball_time).abs() < 0.1, "{t}");
+    assert_eq!(x, 0.0);
+    // The nearest free point: robot 1 stands on the centre line where the ball was level.
+    let robot = Vec2::new(0.0, 250.0);
+    let clearance = RobotFrame::Base.bounding_radius() + p.ball.radius();
+    assert!((Vec2::new(x, y) - robot).norm() > clearance, "({x}, {y})");
+    assert!(
+        (y - 250.0).abs() < clearance + 20.0,
+        "nearest, not anywhere: {y}"
+    );
+    let ball = sim.state().ball.position;
+    assert!((ball - Vec2::new(x, y)).norm() < 0.1);
+}

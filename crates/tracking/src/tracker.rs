@@ -25,10 +25,24 @@ pub enum Association {
 #[serde(default, deny_unknown_fields)]
 pub struct TrackerConfig {
     pub association: Association,
-    /// How far a robot can move between two frames, plus measurement noise, mm.
+    /// How far a robot can move between two frames, plus measurement noise, mm: the
+    /// paper's bound, used by [`Association::Greedy`].
     pub max_displacement: f64,
-    /// Radius around the ball's predicted position in which a detection is the ball, mm.
+    /// How far a robot can stray in one frame from where its motion predicts it
+    /// (acceleration, pushes, noise), mm: the bound of [`Association::Gated`], multiplied
+    /// by the frames a robot has gone unseen.
+    pub prediction_gate: f64,
+    /// Radius around the ball's predicted position in which a detection is the ball, mm
+    /// (a hit can change the ball's velocity by over a metre per second between frames).
     pub ball_gate: f64,
+    /// How much the gate widens for each frame the ball has gone unseen, mm.
+    pub ball_gate_growth: f64,
+    /// A sighting farther than this from the prediction is an outlier: the track coasts
+    /// on its prediction, and only a second outlier in the next frame (a bounce, a hit)
+    /// re-initialises position and velocity from the two, mm.
+    pub ball_outlier: f64,
+    /// Largest gate, however long the ball has been unseen, mm.
+    pub ball_gate_max: f64,
     /// Consecutive frames in which a new ball must be seen before it is believed.
     pub ball_confirm_frames: u32,
     /// Largest distance between two consecutive sightings of a new ball, mm.
@@ -44,7 +58,11 @@ impl Default for TrackerConfig {
         TrackerConfig {
             association: Association::Gated,
             max_displacement: 40.0,
-            ball_gate: 120.0,
+            prediction_gate: 25.0,
+            ball_gate: 60.0,
+            ball_gate_growth: 40.0,
+            ball_outlier: 25.0,
+            ball_gate_max: 200.0,
             ball_confirm_frames: 3,
             ball_confirm_distance: 90.0,
             ball_lost_frames: 15,
@@ -79,6 +97,8 @@ struct BallTrack {
     velocity: Vec2,
     last_seen: f64,
     missed: u32,
+    /// The last frame's outlier sighting and its time.
+    pending: Option<(Vec2, f64)>,
 }
 
 #[derive(Debug, Clone)]
@@ -135,6 +155,7 @@ impl Tracker {
             velocity: Vec2::zeros(),
             last_seen: t,
             missed: 0,
+            pending: None,
         });
         self.candidates.clear();
     }
@@ -186,7 +207,13 @@ impl Tracker {
             let dt = t - track.last_seen;
             if dt > 0.0 {
                 let measured = (points[j] - track.position) / dt;
-                track.velocity += (measured - track.velocity) * config.velocity_smoothing;
+                if (points[j] - anchors[k]).norm() <= config.prediction_gate {
+                    track.velocity += (measured - track.velocity) * config.velocity_smoothing;
+                } else {
+                    // Far from the prediction (after a gap, a push or a wrong match): the
+                    // old velocity is not to be trusted, and one jump is no velocity.
+                    track.velocity = Vec2::zeros();
+                }
             }
             track.position = points[j];
             if track.id.team == self.team {
@@ -204,27 +231,45 @@ impl Tracker {
         if let Some(ball) = &mut self.ball {
             let dt = t - ball.last_seen;
             let predicted = ball.position + ball.velocity * dt;
+            let gate = (config.ball_gate + config.ball_gate_growth * ball.missed as f64)
+                .min(config.ball_gate_max);
             let nearest = sightings
                 .iter()
-                .map(|p| (p, (p - predicted).norm()))
-                .filter(|(_, d)| *d <= config.ball_gate)
+                .map(|p| (*p, (p - predicted).norm()))
+                .filter(|(_, d)| *d <= gate)
                 .min_by(|a, b| a.1.total_cmp(&b.1));
             match nearest {
-                Some((p, _)) => {
+                Some((p, innovation)) if innovation <= config.ball_outlier => {
                     if dt > 0.0 {
                         let measured = (p - ball.position) / dt;
                         ball.velocity += (measured - ball.velocity) * config.velocity_smoothing;
                     }
-                    ball.position = *p;
+                    ball.position = p;
                     ball.last_seen = t;
                     ball.missed = 0;
+                    ball.pending = None;
                 }
-                None => {
-                    ball.missed += 1;
-                    if ball.missed > config.ball_lost_frames {
-                        self.ball = None;
+                Some((p, _)) => match ball.pending {
+                    // Two outliers in a row: the ball really changed course.
+                    Some((q, tq)) if t > tq => {
+                        ball.velocity = (p - q) / (t - tq);
+                        ball.position = p;
+                        ball.last_seen = t;
+                        ball.missed = 0;
+                        ball.pending = None;
                     }
+                    _ => {
+                        ball.pending = Some((p, t));
+                        ball.missed += 1;
+                    }
+                },
+                None => {
+                    ball.pending = None;
+                    ball.missed += 1;
                 }
+            }
+            if ball.missed > config.ball_lost_frames {
+                self.ball = None;
             }
             return;
         }
@@ -265,6 +310,7 @@ impl Tracker {
                 velocity: best.velocity,
                 last_seen: t,
                 missed: 0,
+                pending: None,
             });
             self.candidates.clear();
         } else {
