@@ -44,8 +44,9 @@ impl From<PerceptionArg> for Perception {
     }
 }
 
+/// Who plays, with which seed, for how long: shared by `match` and `bench`.
 #[derive(Args)]
-struct MatchArgs {
+struct GameArgs {
     /// Home team (plays blue, kicks off).
     #[arg(long, default_value = "chaser", value_parser = PossibleValuesParser::new(team::TEAM_NAMES))]
     home: String,
@@ -58,6 +59,12 @@ struct MatchArgs {
     /// Match length in seconds (default: the profile's, 600).
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true, value_parser = parse_duration)]
     duration: Option<f64>,
+}
+
+#[derive(Args)]
+struct MatchArgs {
+    #[command(flatten)]
+    game: GameArgs,
     /// Field profile.
     #[arg(long, default_value = "robocup97", value_parser = PossibleValuesParser::new(FieldProfile::NAMES))]
     field: String,
@@ -74,17 +81,23 @@ struct MatchArgs {
 
 #[derive(Args)]
 struct BenchArgs {
-    #[arg(long, default_value = "chaser", value_parser = PossibleValuesParser::new(team::TEAM_NAMES))]
-    home: String,
-    #[arg(long, default_value = "chaser", value_parser = PossibleValuesParser::new(team::TEAM_NAMES))]
-    away: String,
-    #[arg(long, default_value_t = 1, value_parser = parse_seed)]
-    seed: u64,
-    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true, value_parser = parse_duration)]
-    duration: Option<f64>,
+    #[command(flatten)]
+    game: GameArgs,
     /// Print one JSON object per mode.
     #[arg(long)]
     json: bool,
+}
+
+impl GameArgs {
+    fn config(&self) -> MatchConfig {
+        MatchConfig {
+            home: self.home.clone(),
+            away: self.away.clone(),
+            seed: self.seed,
+            duration: self.duration,
+            ..MatchConfig::default()
+        }
+    }
 }
 
 fn parse_seed(s: &str) -> Result<u64, String> {
@@ -199,14 +212,10 @@ fn play_match(args: MatchArgs) -> ExitCode {
         Err(code) => return code,
     };
     let config = MatchConfig {
-        home: args.home,
-        away: args.away,
-        seed: args.seed,
-        duration: args.duration,
         field,
         perception: args.perception.into(),
         realtime: args.realtime,
-        ..MatchConfig::default()
+        ..args.game.config()
     };
     let game = match Match::new(config) {
         Ok(game) => game,
@@ -244,13 +253,7 @@ fn play_match(args: MatchArgs) -> ExitCode {
 }
 
 fn run_bench(args: BenchArgs) -> ExitCode {
-    let config = MatchConfig {
-        home: args.home,
-        away: args.away,
-        seed: args.seed,
-        duration: args.duration,
-        ..MatchConfig::default()
-    };
+    let config = args.game.config();
     match bench::run(&config, &[Perception::Truth, Perception::Detections]) {
         Ok(results) => {
             for r in results {
