@@ -3,7 +3,7 @@
 //! a match report needs: touches, possession and passes, all from the physics contacts.
 
 use crate::world::{Simulator, Touch};
-use field::{Boundary, Pose, Profile, RobotId, TeamColor, Vec2};
+use field::{Pose, Profile, RobotId, TeamColor, Vec2};
 use serde::Serialize;
 
 /// Something the referee saw or did.
@@ -222,11 +222,9 @@ impl Referee {
             ball.x.abs() > field.half_length() + r || ball.y.abs() > field.half_width() + r;
         let in_goal_mouth =
             ball.x.abs() > field.half_length() - r && ball.y.abs() < field.goal_width / 2.0;
-        let out = match field.boundary {
-            Boundary::RunOff { .. } => outside && !in_goal_mouth,
-            // Walls keep the ball in; anything outside got through and is put back.
-            Boundary::Walls { .. } => outside && !in_goal_mouth,
-        };
+        // On SSL fields this is out of play; walls keep the ball in, so on a walled field
+        // it means the ball got through one, and it is put back the same way.
+        let out = outside && !in_goal_mouth;
         if out {
             let inset = 100.0_f64.min(field.half_width() / 2.0);
             let p = Vec2::new(

@@ -7,7 +7,7 @@ use field::{
     BallState, Pose, Profile, RobotCommand, RobotFrame, RobotId, RobotState, TeamColor, Vec2,
     WorldState,
 };
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use rapier2d::prelude::*;
@@ -168,7 +168,6 @@ impl Simulator {
             let y = profile.field.half_width() * 0.8;
             sim.place_robot_unchecked(id, Pose::new(x, y, 0.0));
         }
-        let _ = rng.random::<u64>(); // keep the stream position independent of team sizes
         sim
     }
 
