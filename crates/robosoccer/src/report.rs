@@ -152,24 +152,25 @@ impl MatchReport {
                 0.0
             }
         };
-        let _ = writeln!(out, "  {:<18} {:>9} {:>9}", "", "home", "away");
-        let _ = writeln!(out, "  {:<18} {:>9} {:>9}", "touches", h.touches, a.touches);
-        let _ = writeln!(
-            out,
-            "  {:<18} {:>9} {:>9}",
-            "passes completed", h.passes_completed, a.passes_completed
+        let mut row = |label: &str, home: String, away: String| {
+            let _ = writeln!(out, "  {label:<18} {home:>9} {away:>9}");
+        };
+        row("", "home".into(), "away".into());
+        row("touches", h.touches.to_string(), a.touches.to_string());
+        row(
+            "passes completed",
+            h.passes_completed.to_string(),
+            a.passes_completed.to_string(),
         );
-        let _ = writeln!(
-            out,
-            "  {:<18} {:>8.0}% {:>8.0}%",
+        row(
             "possession",
-            pct(h.possession_s),
-            pct(a.possession_s)
+            format!("{:.0}%", pct(h.possession_s)),
+            format!("{:.0}%", pct(a.possession_s)),
         );
-        let _ = writeln!(
-            out,
-            "  {:<18} {:>9.0} {:>9.0}",
-            "distance (m)", h.distance_m, a.distance_m
+        row(
+            "distance (m)",
+            format!("{:.0}", h.distance_m),
+            format!("{:.0}", a.distance_m),
         );
         let _ = writeln!(
             out,
