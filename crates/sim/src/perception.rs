@@ -81,10 +81,16 @@ pub fn detect<R: Rng>(
         0
     };
     let extent = field.enclosure_half_extents();
+    // Two draws per spurious detection: one for the position, one for what it looks like.
+    let unit = |bits: u32| bits as f64 / (1u64 << 31) as f64 - 1.0;
     for _ in 0..count {
-        let x = (rng.random::<f64>() * 2.0 - 1.0) * extent.x;
-        let y = (rng.random::<f64>() * 2.0 - 1.0) * extent.y;
-        match rng.random_range(0..3u8) {
+        let place = rng.next_u64();
+        let x = unit(place as u32) * extent.x;
+        let y = unit((place >> 32) as u32) * extent.y;
+        let look = rng.next_u64();
+        let orientation_rad =
+            ((look >> 31) & 1 == 1).then(|| unit((look >> 32) as u32) * std::f64::consts::PI);
+        match look % 3 {
             0 => frame.balls.push(BallDetection { x, y }),
             kind => frame.robots.push(RobotDetection {
                 team: if kind == 1 {
@@ -94,9 +100,7 @@ pub fn detect<R: Rng>(
                 },
                 x,
                 y,
-                orientation_rad: rng
-                    .random_bool(0.5)
-                    .then(|| (rng.random::<f64>() * 2.0 - 1.0) * std::f64::consts::PI),
+                orientation_rad,
             }),
         }
     }

@@ -4,6 +4,8 @@
 //! detections never become the ball.
 
 use crate::association::greedy_associate_within;
+use crate::confirmation::{Candidate, Confirmation};
+use crate::robot_filter::{MotionNoise, RobotFilter};
 use crate::world_model::{BallEstimate, RobotEstimate, WorldModel};
 use field::{DetectionFrame, Field, Pose, Profile, RobotId, TeamColor, Vec2};
 use serde::{Deserialize, Serialize};
@@ -28,18 +30,28 @@ pub struct TrackerConfig {
     /// How far a robot can move between two frames, plus measurement noise, mm: the
     /// paper's bound, used by [`Association::Greedy`].
     pub max_displacement: f64,
-    /// How far a robot can stray in one frame from where its motion predicts it
-    /// (acceleration, pushes, noise), mm: the bound of [`Association::Gated`], multiplied
-    /// by the frames a robot has gone unseen.
-    pub prediction_gate: f64,
+    /// [`Association::Gated`]: the robot filter's unmodelled acceleration (the robot's
+    /// own and pushes), mm/s^2, and its measurement noise, mm.
+    pub robot_acceleration_noise: f64,
+    pub robot_measurement_noise: f64,
+    /// Top speed of a robot, mm/s: how fast a robot whose motion is unknown may move.
+    pub robot_top_speed: f64,
+    /// The gate's radius in standard deviations of the predicted measurement.
+    pub gate_sigmas: f64,
+    /// Frames unseen after which a robot is lost and must be found again.
+    pub robot_lost_frames: u32,
+    /// Consecutive frames on a consistent course that find a lost robot again, and how
+    /// far from its course a sighting may lie, mm.
+    pub robot_confirm_frames: u32,
+    pub robot_confirm_tolerance: f64,
     /// Radius around the ball's predicted position in which a detection is the ball, mm
     /// (a hit can change the ball's velocity by over a metre per second between frames).
     pub ball_gate: f64,
     /// How much the gate widens for each frame the ball has gone unseen, mm.
     pub ball_gate_growth: f64,
     /// A sighting farther than this from the prediction is an outlier: the track coasts
-    /// on its prediction, and only a second outlier in the next frame (a bounce, a hit)
-    /// re-initialises position and velocity from the two, mm.
+    /// on its prediction, and only outliers confirmed on a consistent course over
+    /// `ball_confirm_frames` frames (a bounce, a hit) re-initialise it, mm.
     pub ball_outlier: f64,
     /// Largest gate, however long the ball has been unseen, mm.
     pub ball_gate_max: f64,
@@ -49,7 +61,8 @@ pub struct TrackerConfig {
     pub ball_confirm_distance: f64,
     /// Frames without a sighting after which the ball is lost.
     pub ball_lost_frames: u32,
-    /// Weight of the newest finite difference in the velocity estimates (0..1).
+    /// Weight of the newest finite difference in the velocity estimates of the ball and
+    /// of [`Association::Greedy`] robots (0..1).
     pub velocity_smoothing: f64,
 }
 
@@ -58,7 +71,13 @@ impl Default for TrackerConfig {
         TrackerConfig {
             association: Association::Gated,
             max_displacement: 40.0,
-            prediction_gate: 25.0,
+            robot_acceleration_noise: 3000.0,
+            robot_measurement_noise: 3.0,
+            robot_top_speed: 900.0,
+            gate_sigmas: 5.0,
+            robot_lost_frames: 3,
+            robot_confirm_frames: 3,
+            robot_confirm_tolerance: 20.0,
             ball_gate: 60.0,
             ball_gate_growth: 40.0,
             ball_outlier: 25.0,
@@ -72,11 +91,20 @@ impl Default for TrackerConfig {
 }
 
 impl TrackerConfig {
+    fn motion_noise(&self) -> MotionNoise {
+        MotionNoise {
+            acceleration: self.robot_acceleration_noise,
+            measurement: self.robot_measurement_noise,
+            unknown_speed: self.robot_top_speed,
+        }
+    }
+
     /// Defaults with the displacement bound of `profile`: top speed over frame rate, plus
     /// a margin for noise.
     pub fn for_profile(profile: &Profile) -> TrackerConfig {
         TrackerConfig {
             max_displacement: profile.robot.top_speed / profile.camera_rate + 10.0,
+            robot_top_speed: profile.robot.top_speed,
             ..TrackerConfig::default()
         }
     }
@@ -85,10 +113,15 @@ impl TrackerConfig {
 #[derive(Debug, Clone)]
 struct RobotTrack {
     id: RobotId,
+    /// The last measured position ([`Association::Greedy`] keeps only this).
     position: Vec2,
     heading: Option<f64>,
     velocity: Vec2,
     last_seen: f64,
+    /// The motion filter of [`Association::Gated`].
+    filter: RobotFilter,
+    /// The search for this robot while it is lost.
+    search: Confirmation,
 }
 
 #[derive(Debug, Clone)]
@@ -97,16 +130,17 @@ struct BallTrack {
     velocity: Vec2,
     last_seen: f64,
     missed: u32,
-    /// The last frame's outlier sighting and its time.
-    pending: Option<(Vec2, f64)>,
 }
 
-#[derive(Debug, Clone)]
-struct BallCandidate {
-    position: Vec2,
-    velocity: Vec2,
-    t: f64,
-    count: u32,
+impl From<Candidate> for BallTrack {
+    fn from(c: Candidate) -> Self {
+        BallTrack {
+            position: c.position,
+            velocity: c.velocity,
+            last_seen: c.t,
+            missed: 0,
+        }
+    }
 }
 
 /// One team's tracker.
@@ -118,8 +152,18 @@ pub struct Tracker {
     frame_period: f64,
     robots: Vec<RobotTrack>,
     ball: Option<BallTrack>,
-    candidates: Vec<BallCandidate>,
+    ball_search: Confirmation,
     t: f64,
+    /// Per-frame buffers, kept to spare the allocator.
+    scratch: Scratch,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    points: Vec<Vec2>,
+    headings: Vec<Option<f64>>,
+    tracks: Vec<usize>,
+    anchors: Vec<Vec2>,
 }
 
 impl Tracker {
@@ -131,8 +175,9 @@ impl Tracker {
             frame_period: profile.frame_period(),
             robots: Vec::new(),
             ball: None,
-            candidates: Vec::new(),
+            ball_search: Confirmation::default(),
             t: 0.0,
+            scratch: Scratch::default(),
         }
     }
 
@@ -148,6 +193,8 @@ impl Tracker {
                 heading: (id.team == self.team).then_some(pose.heading),
                 velocity: Vec2::zeros(),
                 last_seen: t,
+                filter: RobotFilter::at(pose.position, t, &self.config.motion_noise()),
+                search: Confirmation::default(),
             })
             .collect();
         self.ball = ball.map(|position| BallTrack {
@@ -155,9 +202,8 @@ impl Tracker {
             velocity: Vec2::zeros(),
             last_seen: t,
             missed: 0,
-            pending: None,
         });
-        self.candidates.clear();
+        self.ball_search.clear();
     }
 
     /// Takes one frame of detections and returns the updated world model.
@@ -172,157 +218,193 @@ impl Tracker {
     }
 
     fn update_robots(&mut self, frame: &DetectionFrame, team: TeamColor, t: f64) {
-        let (points, headings): (Vec<Vec2>, Vec<Option<f64>>) = frame
-            .robots
-            .iter()
-            .filter(|d| d.team == team)
-            .map(|d| (Vec2::new(d.x, d.y), d.orientation_rad))
-            .unzip();
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let Scratch {
+            points,
+            headings,
+            tracks,
+            anchors,
+        } = &mut scratch;
+        points.clear();
+        headings.clear();
+        for d in frame.robots.iter().filter(|d| d.team == team) {
+            points.push(Vec2::new(d.x, d.y));
+            headings.push(d.orientation_rad);
+        }
         let config = self.config;
         let period = self.frame_period;
-        let tracks: Vec<usize> = (0..self.robots.len())
-            .filter(|&i| self.robots[i].id.team == team)
-            .collect();
+        tracks.clear();
+        tracks.extend((0..self.robots.len()).filter(|&i| self.robots[i].id.team == team));
         let unseen_frames = |r: &RobotTrack| ((t - r.last_seen) / period).round().max(1.0);
-        let anchors: Vec<Vec2> = tracks
-            .iter()
-            .map(|&i| {
-                let r = &self.robots[i];
-                match config.association {
-                    Association::Greedy => r.position,
-                    Association::Gated => r.position + r.velocity * (t - r.last_seen),
-                }
-            })
-            .collect();
-        let matches = greedy_associate_within(&anchors, &points, |k| match config.association {
+        anchors.clear();
+        anchors.extend(tracks.iter().map(|&i| {
+            let r = &self.robots[i];
+            match config.association {
+                Association::Greedy => r.position,
+                Association::Gated => r.filter.predict(t),
+            }
+        }));
+        let noise = config.motion_noise();
+        let matches = greedy_associate_within(anchors, points, |k| match config.association {
             Association::Greedy => config.max_displacement,
-            // A robot unseen for n frames may have gone n times as far.
+            // The gate follows the filter's uncertainty, which grows while a robot is
+            // unseen; never beyond what the robot could have covered since. A lost robot
+            // is not matched frame by frame: it has to be found again (below).
             Association::Gated => {
-                config.max_displacement * unseen_frames(&self.robots[tracks[k]]).min(10.0)
+                let r = &self.robots[tracks[k]];
+                let unseen = unseen_frames(r);
+                if unseen > config.robot_lost_frames as f64 {
+                    0.0
+                } else {
+                    let sigma = r.filter.innovation_sigma(t, &noise);
+                    (config.gate_sigmas * sigma).min(config.max_displacement * unseen)
+                }
             }
         });
         for (k, &i) in tracks.iter().enumerate() {
             let Some(j) = matches[k] else { continue };
             let track = &mut self.robots[i];
             let dt = t - track.last_seen;
-            if dt > 0.0 {
-                let measured = (points[j] - track.position) / dt;
-                if (points[j] - anchors[k]).norm() <= config.prediction_gate {
-                    track.velocity += (measured - track.velocity) * config.velocity_smoothing;
-                } else {
-                    // Far from the prediction (after a gap, a push or a wrong match): the
-                    // old velocity is not to be trusted, and one jump is no velocity.
-                    track.velocity = Vec2::zeros();
+            match config.association {
+                Association::Greedy => {
+                    if dt > 0.0 {
+                        let measured = (points[j] - track.position) / dt;
+                        track.velocity += (measured - track.velocity) * config.velocity_smoothing;
+                    }
+                    track.position = points[j];
+                }
+                Association::Gated => {
+                    track.filter.update(t, points[j], &noise);
+                    track.position = points[j];
+                    track.velocity = track.filter.velocity();
                 }
             }
-            track.position = points[j];
             if track.id.team == self.team {
                 if let Some(h) = headings[j] {
                     track.heading = Some(h);
                 }
             }
             track.last_seen = t;
+            track.search.clear();
+        }
+        if config.association == Association::Gated {
+            self.find_lost_robots(&tracks[..], &points[..], &matches, t);
+        }
+        self.scratch = scratch;
+    }
+
+    /// A robot unseen for more than `robot_lost_frames` is looked for among the
+    /// detections no other robot took, within the distance it can have covered since it
+    /// was last seen, and found again once a chain of them has kept a consistent course
+    /// for `robot_confirm_frames` frames.
+    fn find_lost_robots(
+        &mut self,
+        tracks: &[usize],
+        points: &[Vec2],
+        matches: &[Option<usize>],
+        t: f64,
+    ) {
+        let config = self.config;
+        let noise = config.motion_noise();
+        let period = self.frame_period;
+        let mut taken = vec![false; points.len()];
+        for j in matches.iter().flatten() {
+            taken[*j] = true;
+        }
+        for &i in tracks {
+            let track = &mut self.robots[i];
+            let unseen = ((t - track.last_seen) / period).round();
+            if unseen <= config.robot_lost_frames as f64 {
+                continue;
+            }
+            let reach = config.max_displacement * unseen;
+            let last = track.position;
+            let near = points
+                .iter()
+                .zip(&taken)
+                .filter(|(p, taken)| !**taken && (**p - last).norm() <= reach)
+                .map(|(p, _)| *p);
+            if let Some(found) = track.search.feed(
+                near,
+                t,
+                config.robot_top_speed + config.robot_confirm_tolerance / period,
+                config.robot_confirm_tolerance,
+                config.robot_confirm_frames,
+            ) {
+                track.filter = RobotFilter::moving(found.position, found.velocity, t, &noise);
+                track.position = found.position;
+                track.velocity = found.velocity;
+                track.last_seen = t;
+            }
         }
     }
 
     fn update_ball(&mut self, frame: &DetectionFrame, t: f64) {
         let config = self.config;
-        let sightings: Vec<Vec2> = frame.balls.iter().map(|b| Vec2::new(b.x, b.y)).collect();
-        if let Some(ball) = &mut self.ball {
-            let dt = t - ball.last_seen;
-            let predicted = ball.position + ball.velocity * dt;
-            let gate = (config.ball_gate + config.ball_gate_growth * ball.missed as f64)
-                .min(config.ball_gate_max);
-            let nearest = sightings
-                .iter()
-                .map(|p| (*p, (p - predicted).norm()))
-                .filter(|(_, d)| *d <= gate)
-                .min_by(|a, b| a.1.total_cmp(&b.1));
-            match nearest {
-                Some((p, innovation)) if innovation <= config.ball_outlier => {
-                    if dt > 0.0 {
-                        let measured = (p - ball.position) / dt;
-                        ball.velocity += (measured - ball.velocity) * config.velocity_smoothing;
-                    }
-                    ball.position = p;
-                    ball.last_seen = t;
-                    ball.missed = 0;
-                    ball.pending = None;
-                }
-                Some((p, _)) => match ball.pending {
-                    // Two outliers in a row: the ball really changed course.
-                    Some((q, tq)) if t > tq => {
-                        ball.velocity = (p - q) / (t - tq);
-                        ball.position = p;
-                        ball.last_seen = t;
-                        ball.missed = 0;
-                        ball.pending = None;
-                    }
-                    _ => {
-                        ball.pending = Some((p, t));
-                        ball.missed += 1;
-                    }
-                },
-                None => {
-                    ball.pending = None;
-                    ball.missed += 1;
-                }
-            }
-            if ball.missed > config.ball_lost_frames {
-                self.ball = None;
+        let sightings = frame.balls.iter().map(|b| Vec2::new(b.x, b.y));
+        let Some(ball) = &mut self.ball else {
+            // No ball: believe one only once it has been seen on a consistent course.
+            if let Some(found) = self.find_ball(sightings, t) {
+                self.ball = Some(BallTrack::from(found));
             }
             return;
+        };
+        let dt = t - ball.last_seen;
+        let predicted = ball.position + ball.velocity * dt;
+        let gate = (config.ball_gate + config.ball_gate_growth * ball.missed as f64)
+            .min(config.ball_gate_max);
+        let nearest = sightings
+            .clone()
+            .map(|p| (p, (p - predicted).norm()))
+            .filter(|(_, d)| *d <= gate)
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((p, innovation)) = nearest.filter(|(_, d)| *d <= config.ball_outlier) {
+            if dt > 0.0 {
+                let measured = (p - ball.position) / dt;
+                ball.velocity += (measured - ball.velocity) * config.velocity_smoothing;
+            }
+            ball.position = p;
+            ball.last_seen = t;
+            ball.missed = 0;
+            let _ = innovation;
+            self.ball_search.clear();
+            return;
         }
-        // No ball: extend candidates seen in consecutive frames, start new ones.
-        let mut next = Vec::new();
-        for p in sightings {
-            let extended = self
-                .candidates
-                .iter()
-                .filter(|c| {
-                    (p - (c.position + c.velocity * (t - c.t))).norm()
-                        <= config.ball_confirm_distance
-                })
-                .min_by(|a, b| (p - a.position).norm().total_cmp(&(p - b.position).norm()));
-            let candidate = match extended {
-                Some(c) if t > c.t => BallCandidate {
-                    position: p,
-                    velocity: (p - c.position) / (t - c.t),
-                    t,
-                    count: c.count + 1,
-                },
-                _ => BallCandidate {
-                    position: p,
-                    velocity: Vec2::zeros(),
-                    t,
-                    count: 1,
-                },
-            };
-            next.push(candidate);
+        // No sighting where the ball should be: coast on the prediction, and watch the
+        // sightings near it for a ball that has changed course (a bounce, a hit). A
+        // single outlier, likely a spurious detection, changes nothing.
+        ball.missed += 1;
+        let lost = ball.missed > config.ball_lost_frames;
+        let near = sightings.filter(|p| (p - predicted).norm() <= config.ball_gate_max);
+        if let Some(found) = self.find_ball(near, t) {
+            self.ball = Some(BallTrack::from(found));
+        } else if lost {
+            self.ball = None;
         }
-        if let Some(best) = next
-            .iter()
-            .filter(|c| c.count >= config.ball_confirm_frames)
-            .max_by_key(|c| c.count)
-        {
-            self.ball = Some(BallTrack {
-                position: best.position,
-                velocity: best.velocity,
-                last_seen: t,
-                missed: 0,
-                pending: None,
-            });
-            self.candidates.clear();
-        } else {
-            self.candidates = next;
-        }
+    }
+
+    fn find_ball(&mut self, sightings: impl Iterator<Item = Vec2>, t: f64) -> Option<Candidate> {
+        let c = self.config;
+        self.ball_search.feed(
+            sightings,
+            t,
+            c.ball_confirm_distance * self.frame_period.recip(),
+            c.ball_confirm_distance,
+            c.ball_confirm_frames,
+        )
     }
 
     fn model(&self, attack_sign: f64) -> WorldModel {
         let period = self.frame_period;
+        let association = self.config.association;
         let estimate = |r: &RobotTrack| RobotEstimate {
             id: r.id,
-            position: r.position,
+            // An unseen robot is where its motion has taken it (the paper's greedy scheme
+            // assumes it stationary).
+            position: match association {
+                Association::Greedy => r.position,
+                Association::Gated => r.filter.predict(self.t),
+            },
             heading: r.heading,
             velocity: r.velocity,
             confidence: 0.8f64.powf(((self.t - r.last_seen) / period).round()),

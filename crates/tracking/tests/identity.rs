@@ -7,7 +7,7 @@ use rand::SeedableRng;
 use sim::{perception, DetectionNoise};
 use tracking::{Tracker, TrackerConfig};
 
-/// Ten robots on circles of their own, at 600 mm/s, at time `t`.
+/// Ten robots on circles of their own, at 600 mm/s, at time `t`; the ball lies still.
 fn truth(t: f64) -> WorldState {
     let robots = (0..10)
         .map(|i| {
@@ -47,51 +47,77 @@ fn truth(t: f64) -> WorldState {
     }
 }
 
-#[test]
-fn identities_survive_misses_and_spurious_detections() {
+/// What a 60 s run shows.
+struct Run {
+    /// Share of robot-frames whose estimate is within 30 mm of the truth.
+    robots_close: f64,
+    /// Largest estimate error of any robot in the last frame, mm.
+    final_error: f64,
+    /// Share of frames with the ball estimate within 15 mm, and the worst error.
+    ball_close: f64,
+    ball_worst: f64,
+    ball_always_known: bool,
+}
+
+fn run(seed: u64, config: TrackerConfig) -> Run {
     let profile = FieldProfile::Robocup97.profile();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let noise = DetectionNoise::default();
-    let mut tracker = Tracker::new(
-        TeamColor::Blue,
-        &profile,
-        TrackerConfig::for_profile(&profile),
-    );
+    let mut tracker = Tracker::new(TeamColor::Blue, &profile, config);
     let start = truth(0.0);
     let poses: Vec<(RobotId, Pose)> = start.robots.iter().map(|r| (r.id, r.pose)).collect();
     tracker.reset(0.0, &poses, Some(start.ball.position));
-    let (mut close, mut total, mut last_errors) = (0usize, 0usize, Vec::new());
-    let (mut ball_close, mut ball_worst) = (0, 0.0f64);
+    let (mut close, mut total, mut final_error) = (0usize, 0usize, 0.0f64);
+    let (mut ball_close, mut ball_worst, mut ball_always_known) = (0usize, 0.0f64, true);
     let frames = 30 * 60;
-    for frame in 1..frames {
+    for frame in 1..=frames {
         let state = truth(frame as f64 / 30.0);
         let detections = perception::detect(&state, &profile.field, &noise, &mut rng);
         let model = tracker.update(&detections, 1.0);
-        last_errors.clear();
+        final_error = 0.0;
         for estimate in model.ours.iter().chain(&model.opponents) {
-            let real = state.robot(estimate.id).unwrap();
+            let real = state.robot(estimate.id).expect("every id is on the field");
             let error = (estimate.position - real.pose.position).norm();
             close += usize::from(error < 30.0);
             total += 1;
-            last_errors.push(error);
+            final_error = final_error.max(error);
         }
         // Our robots carry patches; the opponents' headings are withheld.
         assert!(model.ours.iter().all(|r| r.heading.is_some()));
         assert!(model.opponents.iter().all(|r| r.heading.is_none()));
-        let ball = model.ball.expect("a still ball is never lost");
-        ball_worst = ball_worst.max(ball.position.norm());
-        ball_close += usize::from(ball.position.norm() < 15.0);
+        match model.ball {
+            Some(ball) => {
+                ball_worst = ball_worst.max(ball.position.norm());
+                ball_close += usize::from(ball.position.norm() < 15.0);
+            }
+            None => ball_always_known = false,
+        }
     }
-    // A spurious ball inside the gate can win a frame in which the real one was missed,
-    // but never carries the track away.
-    assert!(
-        ball_close as f64 > 0.98 * frames as f64,
-        "{ball_close} of {frames}"
-    );
-    assert!(ball_worst < 100.0, "{ball_worst}");
-    // Momentary excursions happen (a spurious detection wins a frame in which the real
-    // robot was missed); a swap or a lost robot would stay hundreds of mm off.
-    eprintln!("robot-frames within 30 mm: {close} of {total}; final errors {last_errors:?}");
-    assert!(close as f64 > 0.99 * total as f64, "{close} of {total}");
-    assert!(last_errors.iter().all(|&e| e < 30.0), "{last_errors:?}");
+    Run {
+        robots_close: close as f64 / total as f64,
+        final_error,
+        ball_close: ball_close as f64 / frames as f64,
+        ball_worst,
+        ball_always_known,
+    }
+}
+
+#[test]
+fn identities_survive_misses_and_spurious_detections() {
+    let profile = FieldProfile::Robocup97.profile();
+    for seed in 1..=4 {
+        let r = run(seed, TrackerConfig::for_profile(&profile));
+        eprintln!(
+            "seed {seed}: robots within 30 mm {:.4}, final error {:.1} mm; ball within 15 mm {:.4}, worst {:.1} mm",
+            r.robots_close, r.final_error, r.ball_close, r.ball_worst
+        );
+        // Momentary excursions happen (a spurious detection wins a frame in which the
+        // real robot was missed); a swap or a lost robot would stay hundreds of mm off.
+        assert!(r.robots_close > 0.99, "seed {seed}: {}", r.robots_close);
+        assert!(r.final_error < 30.0, "seed {seed}: {}", r.final_error);
+        // A spurious ball never carries the track away, and a still ball is never lost.
+        assert!(r.ball_always_known, "seed {seed}");
+        assert!(r.ball_close > 0.98, "seed {seed}: {}", r.ball_close);
+        assert!(r.ball_worst < 100.0, "seed {seed}: {}", r.ball_worst);
+    }
 }

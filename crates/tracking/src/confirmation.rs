@@ -1,0 +1,103 @@
+//! Track confirmation: a new object (a ball, a robot found again) is believed only once
+//! it has been seen in consecutive frames on a consistent course. Spurious detections
+//! fall anew each frame, so they almost never line up three times.
+
+use field::Vec2;
+
+/// A chain of sightings that may be an object.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Candidate {
+    pub position: Vec2,
+    pub velocity: Vec2,
+    /// Time of the newest sighting.
+    pub t: f64,
+    /// Consecutive frames seen.
+    pub count: u32,
+}
+
+/// The candidates of one object being looked for.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Confirmation {
+    candidates: Vec<Candidate>,
+}
+
+impl Confirmation {
+    pub fn clear(&mut self) {
+        self.candidates.clear();
+    }
+
+    /// Extends the chains with this frame's `sightings`: a sighting within `tolerance`
+    /// of where a chain's motion leads continues it (a chain of one sighting, whose motion
+    /// is unknown, reaches as far as `max_speed` allows); any other starts a chain; chains
+    /// not continued end. Returns the longest chain seen in `frames` frames or more, and
+    /// then starts afresh.
+    pub fn feed(
+        &mut self,
+        sightings: impl Iterator<Item = Vec2>,
+        t: f64,
+        max_speed: f64,
+        tolerance: f64,
+        frames: u32,
+    ) -> Option<Candidate> {
+        let mut next = Vec::new();
+        for p in sightings {
+            let continued = self
+                .candidates
+                .iter()
+                .filter(|c| t > c.t)
+                .map(|c| (c, (p - (c.position + c.velocity * (t - c.t))).norm(), c))
+                .filter(|(_, miss, c)| {
+                    let allowed = if c.count == 1 {
+                        max_speed * (t - c.t)
+                    } else {
+                        tolerance
+                    };
+                    *miss <= allowed
+                })
+                .map(|(c, miss, _)| (c, miss))
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            next.push(match continued {
+                Some((c, _)) => Candidate {
+                    position: p,
+                    velocity: (p - c.position) / (t - c.t),
+                    t,
+                    count: c.count + 1,
+                },
+                None => Candidate {
+                    position: p,
+                    velocity: Vec2::zeros(),
+                    t,
+                    count: 1,
+                },
+            });
+        }
+        let found = next
+            .iter()
+            .filter(|c| c.count >= frames)
+            .max_by_key(|c| c.count)
+            .copied();
+        self.candidates = if found.is_some() { Vec::new() } else { next };
+        found
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_steady_course_is_confirmed_and_scattered_points_are_not() {
+        let mut c = Confirmation::default();
+        let v = Vec2::new(900.0, 0.0);
+        let mut found = None;
+        for k in 0..3 {
+            let t = k as f64 / 30.0;
+            // The object, and one far-away speck that lands somewhere new each frame.
+            let speck = Vec2::new(-500.0 + 300.0 * k as f64, 400.0 * (k % 2) as f64);
+            found = c.feed([v * t, speck].into_iter(), t, 1000.0, 20.0, 3);
+        }
+        let found = found.expect("three consecutive sightings on a line");
+        assert!((found.position - v * (2.0 / 30.0)).norm() < 1e-9);
+        assert!((found.velocity - v).norm() < 1e-6);
+    }
+}
