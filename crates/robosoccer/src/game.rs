@@ -184,7 +184,7 @@ impl Match {
         }
         let models: [WorldModel; 2] = match self.config.perception {
             Perception::Truth => TeamColor::BOTH.map(|c| {
-                WorldModel::from_truth(&state, &self.profile.field, c, self.referee.attack_sign(c))
+                WorldModel::from_truth(&state, &self.profile, c, self.referee.attack_sign(c))
             }),
             Perception::Detections => {
                 let frame = perception::detect(

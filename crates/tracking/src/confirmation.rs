@@ -8,7 +8,11 @@ use field::Vec2;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Candidate {
     pub position: Vec2,
+    /// Mean velocity over the chain, from its first sighting to its newest.
     pub velocity: Vec2,
+    /// The chain's first sighting and its time.
+    pub first: Vec2,
+    pub first_t: f64,
     /// Time of the newest sighting.
     pub t: f64,
     /// Consecutive frames seen.
@@ -59,13 +63,17 @@ impl Confirmation {
             next.push(match continued {
                 Some((c, _)) => Candidate {
                     position: p,
-                    velocity: (p - c.position) / (t - c.t),
+                    velocity: (p - c.first) / (t - c.first_t),
+                    first: c.first,
+                    first_t: c.first_t,
                     t,
                     count: c.count + 1,
                 },
                 None => Candidate {
                     position: p,
                     velocity: Vec2::zeros(),
+                    first: p,
+                    first_t: t,
                     t,
                     count: 1,
                 },

@@ -4,6 +4,10 @@
 //! # Layout
 //!
 //! - [`association`]: the paper's greedy minimum-distance data association.
+//! - [`ball_filter`]: the paper's five-variable friction EKF of the ball and its
+//!   closed-form prediction.
+//! - [`ball_tracker`]: the EKF fed with the detection that fits, and the search for a
+//!   new ball or a new course.
 //! - [`confirmation`]: believing a new ball or a robot found again only on a
 //!   consistent course over consecutive frames.
 //! - [`robot_filter`]: the constant-velocity Kalman filter of each robot.
@@ -13,10 +17,13 @@
 //!   `truth` perception, straight from the simulator's state.
 
 pub mod association;
+pub mod ball_filter;
+pub mod ball_tracker;
 pub mod confirmation;
 pub mod robot_filter;
 mod tracker;
 mod world_model;
 
+pub use ball_tracker::BallTrackerConfig;
 pub use tracker::{Tracker, TrackerConfig};
-pub use world_model::{BallEstimate, RobotEstimate, WorldModel};
+pub use world_model::{lambda_for_deceleration, BallEstimate, RobotEstimate, WorldModel};

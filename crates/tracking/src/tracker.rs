@@ -4,7 +4,8 @@
 //! detections never become the ball.
 
 use crate::association::greedy_associate_within;
-use crate::confirmation::{Candidate, Confirmation};
+use crate::ball_tracker::{BallTracker, BallTrackerConfig};
+use crate::confirmation::Confirmation;
 use crate::robot_filter::{MotionNoise, RobotFilter};
 use crate::world_model::{BallEstimate, RobotEstimate, WorldModel};
 use field::{DetectionFrame, Field, Pose, Profile, RobotId, TeamColor, Vec2};
@@ -44,25 +45,10 @@ pub struct TrackerConfig {
     /// far from its course a sighting may lie, mm.
     pub robot_confirm_frames: u32,
     pub robot_confirm_tolerance: f64,
-    /// Radius around the ball's predicted position in which a detection is the ball, mm
-    /// (a hit can change the ball's velocity by over a metre per second between frames).
-    pub ball_gate: f64,
-    /// How much the gate widens for each frame the ball has gone unseen, mm.
-    pub ball_gate_growth: f64,
-    /// A sighting farther than this from the prediction is an outlier: the track coasts
-    /// on its prediction, and only outliers confirmed on a consistent course over
-    /// `ball_confirm_frames` frames (a bounce, a hit) re-initialise it, mm.
-    pub ball_outlier: f64,
-    /// Largest gate, however long the ball has been unseen, mm.
-    pub ball_gate_max: f64,
-    /// Consecutive frames in which a new ball must be seen before it is believed.
-    pub ball_confirm_frames: u32,
-    /// Largest distance between two consecutive sightings of a new ball, mm.
-    pub ball_confirm_distance: f64,
-    /// Frames without a sighting after which the ball is lost.
-    pub ball_lost_frames: u32,
-    /// Weight of the newest finite difference in the velocity estimates of the ball and
-    /// of [`Association::Greedy`] robots (0..1).
+    /// How the ball is kept.
+    pub ball: BallTrackerConfig,
+    /// Weight of the newest finite difference in the velocity estimates of
+    /// [`Association::Greedy`] robots (0..1).
     pub velocity_smoothing: f64,
 }
 
@@ -78,13 +64,7 @@ impl Default for TrackerConfig {
             robot_lost_frames: 3,
             robot_confirm_frames: 3,
             robot_confirm_tolerance: 20.0,
-            ball_gate: 60.0,
-            ball_gate_growth: 40.0,
-            ball_outlier: 25.0,
-            ball_gate_max: 200.0,
-            ball_confirm_frames: 3,
-            ball_confirm_distance: 90.0,
-            ball_lost_frames: 15,
+            ball: BallTrackerConfig::default(),
             velocity_smoothing: 0.5,
         }
     }
@@ -124,25 +104,6 @@ struct RobotTrack {
     search: Confirmation,
 }
 
-#[derive(Debug, Clone)]
-struct BallTrack {
-    position: Vec2,
-    velocity: Vec2,
-    last_seen: f64,
-    missed: u32,
-}
-
-impl From<Candidate> for BallTrack {
-    fn from(c: Candidate) -> Self {
-        BallTrack {
-            position: c.position,
-            velocity: c.velocity,
-            last_seen: c.t,
-            missed: 0,
-        }
-    }
-}
-
 /// One team's tracker.
 #[derive(Debug, Clone)]
 pub struct Tracker {
@@ -151,8 +112,7 @@ pub struct Tracker {
     config: TrackerConfig,
     frame_period: f64,
     robots: Vec<RobotTrack>,
-    ball: Option<BallTrack>,
-    ball_search: Confirmation,
+    ball: BallTracker,
     t: f64,
     /// Per-frame buffers, kept to spare the allocator.
     scratch: Scratch,
@@ -174,8 +134,7 @@ impl Tracker {
             config,
             frame_period: profile.frame_period(),
             robots: Vec::new(),
-            ball: None,
-            ball_search: Confirmation::default(),
+            ball: BallTracker::new(config.ball, profile.frame_period()),
             t: 0.0,
             scratch: Scratch::default(),
         }
@@ -197,13 +156,7 @@ impl Tracker {
                 search: Confirmation::default(),
             })
             .collect();
-        self.ball = ball.map(|position| BallTrack {
-            position,
-            velocity: Vec2::zeros(),
-            last_seen: t,
-            missed: 0,
-        });
-        self.ball_search.clear();
+        self.ball.reset(t, ball);
     }
 
     /// Takes one frame of detections and returns the updated world model.
@@ -212,7 +165,8 @@ impl Tracker {
         for team in TeamColor::BOTH {
             self.update_robots(frame, team, t);
         }
-        self.update_ball(frame, t);
+        let sightings: Vec<Vec2> = frame.balls.iter().map(|b| Vec2::new(b.x, b.y)).collect();
+        self.ball.update(t, &sightings);
         self.t = t;
         self.model(attack_sign)
     }
@@ -339,61 +293,6 @@ impl Tracker {
         }
     }
 
-    fn update_ball(&mut self, frame: &DetectionFrame, t: f64) {
-        let config = self.config;
-        let sightings = frame.balls.iter().map(|b| Vec2::new(b.x, b.y));
-        let Some(ball) = &mut self.ball else {
-            // No ball: believe one only once it has been seen on a consistent course.
-            if let Some(found) = self.find_ball(sightings, t) {
-                self.ball = Some(BallTrack::from(found));
-            }
-            return;
-        };
-        let dt = t - ball.last_seen;
-        let predicted = ball.position + ball.velocity * dt;
-        let gate = (config.ball_gate + config.ball_gate_growth * ball.missed as f64)
-            .min(config.ball_gate_max);
-        let nearest = sightings
-            .clone()
-            .map(|p| (p, (p - predicted).norm()))
-            .filter(|(_, d)| *d <= gate)
-            .min_by(|a, b| a.1.total_cmp(&b.1));
-        if let Some((p, innovation)) = nearest.filter(|(_, d)| *d <= config.ball_outlier) {
-            if dt > 0.0 {
-                let measured = (p - ball.position) / dt;
-                ball.velocity += (measured - ball.velocity) * config.velocity_smoothing;
-            }
-            ball.position = p;
-            ball.last_seen = t;
-            ball.missed = 0;
-            let _ = innovation;
-            self.ball_search.clear();
-            return;
-        }
-        // No sighting where the ball should be: coast on the prediction, and watch the
-        // sightings near it for a ball that has changed course (a bounce, a hit). A
-        // single outlier, likely a spurious detection, changes nothing.
-        ball.missed += 1;
-        let lost = ball.missed > config.ball_lost_frames;
-        let near = sightings.filter(|p| (p - predicted).norm() <= config.ball_gate_max);
-        if let Some(found) = self.find_ball(near, t) {
-            self.ball = Some(BallTrack::from(found));
-        } else if lost {
-            self.ball = None;
-        }
-    }
-
-    fn find_ball(&mut self, sightings: impl Iterator<Item = Vec2>, t: f64) -> Option<Candidate> {
-        let c = self.config;
-        self.ball_search.feed(
-            sightings,
-            t,
-            c.ball_confirm_distance * self.frame_period.recip(),
-            c.ball_confirm_distance,
-            c.ball_confirm_frames,
-        )
-    }
-
     fn model(&self, attack_sign: f64) -> WorldModel {
         let period = self.frame_period;
         let association = self.config.association;
@@ -414,9 +313,12 @@ impl Tracker {
             field: self.field,
             team: self.team,
             attack_sign,
-            ball: self.ball.as_ref().map(|b| BallEstimate {
-                position: b.position + b.velocity * (self.t - b.last_seen),
-                velocity: b.velocity,
+            ball: self.ball.filter().map(|b| BallEstimate {
+                position: b.position(),
+                velocity: b.velocity(),
+                lambda: b.lambda(),
+                time_step: b.time_step(),
+                covariance: b.covariance().transpose().into(),
             }),
             ours: self
                 .robots

@@ -1,19 +1,123 @@
 //! The world model: the one type every agent reads, from its own team's point of view.
 
-use field::{Field, RobotId, TeamColor, Vec2, WorldState};
+use crate::ball_filter;
+use field::{geometry, Field, Profile, RobotId, TeamColor, Vec2, WorldState};
 use serde::{Deserialize, Serialize};
 
+/// The ball as a team knows it, with the paper's friction model for predictions.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BallEstimate {
     pub position: Vec2,
     /// mm/s.
     pub velocity: Vec2,
+    /// Friction factor: the velocity is multiplied by it every `time_step` (paper 3.3).
+    pub lambda: f64,
+    /// s.
+    pub time_step: f64,
+    /// Covariance of (x, y, vx, vy, lambda); zeros where the state is known exactly.
+    pub covariance: [[f64; 5]; 5],
 }
 
 impl BallEstimate {
-    /// Where the ball will be `dt` seconds from now if it keeps its velocity.
-    pub fn predict(&self, dt: f64) -> Vec2 {
-        self.position + self.velocity * dt
+    /// Where the ball will be `seconds` from now: the paper's closed-form prediction.
+    pub fn predict(&self, seconds: f64) -> Vec2 {
+        ball_filter::predict(
+            self.position,
+            self.velocity,
+            self.lambda,
+            self.time_step,
+            seconds,
+        )
+    }
+
+    /// Its velocity `seconds` from now.
+    pub fn predict_velocity(&self, seconds: f64) -> Vec2 {
+        self.velocity * self.lambda.powf((seconds / self.time_step).max(0.0))
+    }
+
+    /// Where it comes to rest (far away, for a ball the model says never slows).
+    pub fn stopping_point(&self) -> Vec2 {
+        if self.lambda < 1.0 {
+            self.position + self.velocity * self.time_step / (1.0 - self.lambda)
+        } else {
+            self.position + self.velocity * 1e6
+        }
+    }
+
+    /// Seconds until the ball has rolled `distance` mm along its path, or `None` if it
+    /// stops first (or is still).
+    pub fn time_to_travel(&self, distance: f64) -> Option<f64> {
+        let speed = self.velocity.norm();
+        if distance <= 0.0 {
+            return Some(0.0);
+        }
+        if speed < 1e-9 {
+            return None;
+        }
+        let step = speed * self.time_step;
+        if self.lambda >= 1.0 {
+            return Some(distance / speed);
+        }
+        // alpha(n) = (1 - lambda^n) / (1 - lambda) = distance / step, solved for n.
+        let remaining = 1.0 - distance * (1.0 - self.lambda) / step;
+        if remaining <= 0.0 {
+            return None;
+        }
+        Some(remaining.ln() / self.lambda.ln() * self.time_step)
+    }
+
+    /// Seconds until the ball passes within `tolerance` mm of `point`, if it does.
+    pub fn time_to_point(&self, point: Vec2, tolerance: f64) -> Option<f64> {
+        let speed = self.velocity.norm();
+        if speed < 1e-9 {
+            return ((point - self.position).norm() <= tolerance).then_some(0.0);
+        }
+        let direction = self.velocity / speed;
+        let rel = point - self.position;
+        let along = rel.dot(&direction);
+        let across = (rel - direction * along).norm();
+        if across > tolerance || along < -tolerance {
+            return None;
+        }
+        self.time_to_travel(along.max(0.0))
+    }
+
+    /// Seconds until the ball crosses the segment `a`-`b`, and where, if it does before
+    /// it stops.
+    pub fn time_to_line(&self, a: Vec2, b: Vec2) -> Option<(f64, Vec2)> {
+        let speed = self.velocity.norm();
+        if speed < 1e-9 {
+            return None;
+        }
+        let d = self.velocity / speed;
+        let e = b - a;
+        let denom = d.x * e.y - d.y * e.x;
+        if denom.abs() < 1e-12 {
+            return None;
+        }
+        let w = a - self.position;
+        let along = (w.x * e.y - w.y * e.x) / denom;
+        let fraction = (w.x * d.y - w.y * d.x) / denom;
+        if along < 0.0 || !(0.0..=1.0).contains(&fraction) {
+            return None;
+        }
+        let t = self.time_to_travel(along)?;
+        Some((t, self.position + d * along))
+    }
+
+    /// Distance of `point` from the ball's predicted path over the next `seconds`.
+    pub fn distance_to_path(&self, point: Vec2, seconds: f64) -> f64 {
+        geometry::distance_to_segment(point, self.position, self.predict(seconds))
+    }
+}
+
+/// The friction factor that makes the paper's model match a constant deceleration
+/// `deceleration` (mm/s^2) at `speed` over one `time_step`.
+pub fn lambda_for_deceleration(speed: f64, deceleration: f64, time_step: f64) -> f64 {
+    if speed <= 0.0 {
+        1.0
+    } else {
+        (1.0 - deceleration * time_step / speed).clamp(0.0, 1.0)
     }
 }
 
@@ -45,13 +149,16 @@ pub struct WorldModel {
 
 impl WorldModel {
     /// The model a team would build from perfect perception: the exact state, with the
-    /// opponents' headings withheld as a vision system without their patches would.
+    /// opponents' headings withheld as a vision system without their patches would, and
+    /// the ball's friction factor from the profile's rolling deceleration.
     pub fn from_truth(
         state: &WorldState,
-        field: &Field,
+        profile: &Profile,
         team: TeamColor,
         attack_sign: f64,
     ) -> WorldModel {
+        let time_step = profile.frame_period();
+        let speed = state.ball.velocity.norm();
         let estimate = |r: &field::RobotState| RobotEstimate {
             id: r.id,
             position: r.pose.position,
@@ -61,12 +168,19 @@ impl WorldModel {
         };
         WorldModel {
             t: state.t,
-            field: *field,
+            field: profile.field,
             team,
             attack_sign,
             ball: Some(BallEstimate {
                 position: state.ball.position,
                 velocity: state.ball.velocity,
+                lambda: lambda_for_deceleration(
+                    speed,
+                    profile.ball.rolling_deceleration,
+                    time_step,
+                ),
+                time_step,
+                covariance: [[0.0; 5]; 5],
             }),
             ours: state
                 .robots

@@ -1,0 +1,193 @@
+//! Keeping the ball: the friction EKF fed with the one detection that fits its
+//! prediction, and a search that finds a new ball, or the ball on a new course after a
+//! bounce or a hit, among the spurious ones.
+
+use crate::ball_filter::{BallFilter, BallNoise};
+use crate::confirmation::{Candidate, Confirmation};
+use field::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// Tuning of the ball tracker.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BallTrackerConfig {
+    /// A detection is fused when its innovation is within this many standard deviations
+    /// (Mahalanobis distance) of the prediction; farther ones are outliers.
+    pub gate_sigmas: f64,
+    /// Sightings this close to the prediction (mm) are watched for a new course.
+    pub search_radius: f64,
+    /// Consecutive frames on a consistent course that confirm a new ball or a new course.
+    pub confirm_frames: u32,
+    /// How far a confirming sighting may lie from the chain's course, mm; a chain's
+    /// second sighting may lie as far as the ball's top speed allows.
+    pub confirm_tolerance: f64,
+    /// Fastest a ball is believed to move, mm/s.
+    pub top_speed: f64,
+    /// Frames without a fused sighting after which the ball is lost.
+    pub lost_frames: u32,
+    /// EKF noise: measurement (mm), unexplained velocity change per step (mm/s), friction
+    /// drift per step, and the friction factor assumed for a new ball.
+    pub measurement_noise: f64,
+    pub velocity_noise: f64,
+    pub friction_noise: f64,
+    pub initial_friction: f64,
+}
+
+impl Default for BallTrackerConfig {
+    fn default() -> Self {
+        let noise = BallNoise::default();
+        BallTrackerConfig {
+            gate_sigmas: 4.0,
+            search_radius: 250.0,
+            confirm_frames: 3,
+            confirm_tolerance: 25.0,
+            top_speed: 3000.0,
+            lost_frames: 15,
+            measurement_noise: noise.measurement,
+            velocity_noise: noise.velocity,
+            friction_noise: noise.friction,
+            initial_friction: noise.initial_friction,
+        }
+    }
+}
+
+impl BallTrackerConfig {
+    fn noise(&self) -> BallNoise {
+        BallNoise {
+            measurement: self.measurement_noise,
+            velocity: self.velocity_noise,
+            friction: self.friction_noise,
+            initial_friction: self.initial_friction,
+            ..BallNoise::default()
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct BallTracker {
+    config: BallTrackerConfig,
+    /// The camera's frame period: the EKF's time step, s.
+    dt: f64,
+    filter: Option<BallFilter>,
+    /// Time of the filter's state.
+    t: f64,
+    missed: u32,
+    search: Confirmation,
+}
+
+impl BallTracker {
+    pub fn new(config: BallTrackerConfig, frame_period: f64) -> BallTracker {
+        BallTracker {
+            config,
+            dt: frame_period,
+            filter: None,
+            t: 0.0,
+            missed: 0,
+            search: Confirmation::default(),
+        }
+    }
+
+    /// The ball as it is known now, if it is.
+    pub fn filter(&self) -> Option<&BallFilter> {
+        self.filter.as_ref()
+    }
+
+    /// Frames since the ball was last seen.
+    pub fn missed(&self) -> u32 {
+        self.missed
+    }
+
+    /// The ball is known to lie at rest at `position` (a referee placement), or is
+    /// unknown.
+    pub fn reset(&mut self, t: f64, position: Option<Vec2>) {
+        let c = self.config;
+        self.filter = position.map(|p| {
+            BallFilter::new(
+                p,
+                Vec2::zeros(),
+                30.0,
+                c.initial_friction,
+                self.dt,
+                c.noise(),
+            )
+        });
+        self.t = t;
+        self.missed = 0;
+        self.search.clear();
+    }
+
+    /// Takes the ball detections of the frame at `t`.
+    pub fn update(&mut self, t: f64, sightings: &[Vec2]) {
+        let c = self.config;
+        let Some(filter) = &mut self.filter else {
+            // No ball: believe one only once it has been seen on a consistent course.
+            if let Some(found) = self.search.feed(
+                sightings.iter().copied(),
+                t,
+                c.top_speed,
+                c.confirm_tolerance,
+                c.confirm_frames,
+            ) {
+                self.start(found);
+            }
+            return;
+        };
+        // Propagate to the frame's time, one model step per frame period.
+        let steps = ((t - self.t) / self.dt).round().max(0.0) as u32;
+        for _ in 0..steps {
+            filter.propagate();
+        }
+        self.t = t;
+        let gate2 = c.gate_sigmas.powi(2);
+        let best = sightings
+            .iter()
+            .map(|&p| (p, filter.innovation_distance2(p)))
+            .filter(|(_, d2)| *d2 <= gate2)
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((p, _)) = best {
+            filter.update(p);
+            self.missed = 0;
+            self.search.clear();
+            return;
+        }
+        // Nothing where the ball should be: coast on the prediction, and watch the
+        // sightings near it for the ball on a new course (a bounce, a hit). A single
+        // outlier, likely a spurious detection, changes nothing.
+        self.missed += 1;
+        let predicted = filter.position();
+        let near = sightings.iter().copied().filter(|p| {
+            (p - predicted).norm() <= c.search_radius + c.top_speed * self.dt * self.missed as f64
+        });
+        if let Some(found) =
+            self.search
+                .feed(near, t, c.top_speed, c.confirm_tolerance, c.confirm_frames)
+        {
+            let sigma = chain_velocity_sigma(&found, self.dt, c.measurement_noise);
+            filter.restart(found.position, found.velocity, sigma);
+            self.missed = 0;
+        } else if self.missed > c.lost_frames {
+            self.filter = None;
+        }
+    }
+
+    fn start(&mut self, found: Candidate) {
+        let c = self.config;
+        let sigma = chain_velocity_sigma(&found, self.dt, c.measurement_noise);
+        self.filter = Some(BallFilter::new(
+            found.position,
+            found.velocity,
+            sigma,
+            c.initial_friction,
+            self.dt,
+            c.noise(),
+        ));
+        self.t = found.t;
+        self.missed = 0;
+    }
+}
+
+/// Standard deviation of a chain's mean velocity: two noisy ends over its span.
+fn chain_velocity_sigma(c: &Candidate, dt: f64, measurement: f64) -> f64 {
+    let span = (c.t - c.first_t).max(dt);
+    std::f64::consts::SQRT_2 * measurement / span
+}
