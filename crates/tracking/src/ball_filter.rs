@@ -48,16 +48,23 @@ pub struct BallNoise {
     /// Friction factor assumed for a new ball, and its standard deviation.
     pub initial_friction: f64,
     pub initial_friction_sigma: f64,
+    /// For `after_hit_steps` steps after a change of course the ball slides rather than
+    /// rolls, slowing much faster than the friction factor says: that deceleration is
+    /// left to the process noise, this much velocity change per step, mm/s.
+    pub after_hit_velocity: f64,
+    pub after_hit_steps: u32,
 }
 
 impl Default for BallNoise {
     fn default() -> Self {
         BallNoise {
             measurement: 3.0,
-            velocity: 12.0,
-            friction: 0.002,
+            velocity: 3.0,
+            friction: 0.003,
             initial_friction: 0.99,
             initial_friction_sigma: 0.01,
+            after_hit_velocity: 40.0,
+            after_hit_steps: 4,
         }
     }
 }
@@ -79,6 +86,8 @@ pub struct BallFilter {
     /// The time step of the model (the camera's frame period), s.
     dt: f64,
     noise: BallNoise,
+    /// Steps left in which the ball may still be sliding after a change of course.
+    sliding_steps: u32,
 }
 
 impl BallFilter {
@@ -105,6 +114,7 @@ impl BallFilter {
             )),
             dt,
             noise,
+            sliding_steps: 0,
         }
     }
 
@@ -148,7 +158,15 @@ impl BallFilter {
             vy * lambda,
             lambda,
         );
-        let v2 = self.noise.velocity.powi(2);
+        let v2 = if self.sliding_steps > 0 {
+            self.sliding_steps -= 1;
+            self.noise
+                .velocity
+                .max(self.noise.after_hit_velocity)
+                .powi(2)
+        } else {
+            self.noise.velocity.powi(2)
+        };
         let q = Matrix5::from_diagonal(&Vector5::new(
             v2 * dt * dt / 4.0,
             v2 * dt * dt / 4.0,
@@ -191,9 +209,19 @@ impl BallFilter {
     }
 
     /// After a change of course: position and velocity anew, the surface's friction
-    /// kept (it belongs to the table, not to the course).
+    /// kept (it belongs to the table, not to the course). A table slows a rolling ball
+    /// by about the same amount per step whatever its speed, so the friction factor is
+    /// carried over as that deceleration, `(1 - lambda) v`, and re-expressed for the new
+    /// speed.
     pub fn restart(&mut self, position: Vec2, velocity: Vec2, velocity_sigma: f64) {
-        let lambda = self.lambda();
+        let old_speed = self.velocity().norm();
+        let new_speed = velocity.norm();
+        let slowing = (1.0 - self.lambda()) * old_speed;
+        let lambda = if new_speed > slowing && old_speed > 0.0 {
+            (1.0 - slowing / new_speed).clamp(0.8, 1.0)
+        } else {
+            self.lambda()
+        };
         let lambda_var = self.covariance[(4, 4)];
         *self = BallFilter::new(
             position,
@@ -204,6 +232,7 @@ impl BallFilter {
             self.noise,
         );
         self.covariance[(4, 4)] = lambda_var;
+        self.sliding_steps = self.noise.after_hit_steps;
     }
 
     /// Where the ball will be `seconds` from now: the paper's closed form.

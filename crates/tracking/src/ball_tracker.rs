@@ -23,6 +23,11 @@ pub struct BallTrackerConfig {
     pub confirm_tolerance: f64,
     /// Fastest a ball is believed to move, mm/s.
     pub top_speed: f64,
+    /// A course of the ball's nearest sightings over this many frames whose velocity
+    /// differs from the filter's by more than `course_change_speed` (mm/s) is a change
+    /// of course.
+    pub course_confirm_frames: u32,
+    pub course_change_speed: f64,
     /// Frames without a fused sighting after which the ball is lost.
     pub lost_frames: u32,
     /// EKF noise: measurement (mm), unexplained velocity change per step (mm/s), friction
@@ -31,6 +36,9 @@ pub struct BallTrackerConfig {
     pub velocity_noise: f64,
     pub friction_noise: f64,
     pub initial_friction: f64,
+    /// After a change of course: velocity noise per step (mm/s) and for how many steps.
+    pub after_hit_velocity_noise: f64,
+    pub after_hit_steps: u32,
 }
 
 impl Default for BallTrackerConfig {
@@ -42,11 +50,15 @@ impl Default for BallTrackerConfig {
             confirm_frames: 3,
             confirm_tolerance: 25.0,
             top_speed: 3000.0,
+            course_confirm_frames: 3,
+            course_change_speed: 250.0,
             lost_frames: 15,
             measurement_noise: noise.measurement,
             velocity_noise: noise.velocity,
             friction_noise: noise.friction,
             initial_friction: noise.initial_friction,
+            after_hit_velocity_noise: noise.after_hit_velocity,
+            after_hit_steps: noise.after_hit_steps,
         }
     }
 }
@@ -58,6 +70,8 @@ impl BallTrackerConfig {
             velocity: self.velocity_noise,
             friction: self.friction_noise,
             initial_friction: self.initial_friction,
+            after_hit_velocity: self.after_hit_velocity_noise,
+            after_hit_steps: self.after_hit_steps,
             ..BallNoise::default()
         }
     }
@@ -72,6 +86,8 @@ pub struct BallTracker {
     /// Time of the filter's state.
     t: f64,
     missed: u32,
+    /// Frames in a row whose nearest sighting was not fused.
+    outliers: u32,
     search: Confirmation,
 }
 
@@ -83,6 +99,7 @@ impl BallTracker {
             filter: None,
             t: 0.0,
             missed: 0,
+            outliers: 0,
             search: Confirmation::default(),
         }
     }
@@ -113,6 +130,7 @@ impl BallTracker {
         });
         self.t = t;
         self.missed = 0;
+        self.outliers = 0;
         self.search.clear();
     }
 
@@ -138,35 +156,52 @@ impl BallTracker {
             filter.propagate();
         }
         self.t = t;
-        let gate2 = c.gate_sigmas.powi(2);
-        let best = sightings
+        let nearest = sightings
             .iter()
             .map(|&p| (p, filter.innovation_distance2(p)))
-            .filter(|(_, d2)| *d2 <= gate2)
             .min_by(|a, b| a.1.total_cmp(&b.1));
-        if let Some((p, _)) = best {
-            filter.update(p);
-            self.missed = 0;
-            self.search.clear();
-            return;
-        }
-        // Nothing where the ball should be: coast on the prediction, and watch the
-        // sightings near it for the ball on a new course (a bounce, a hit). A single
-        // outlier, likely a spurious detection, changes nothing.
-        self.missed += 1;
+        let fused = match nearest {
+            Some((p, d2)) if d2 <= c.gate_sigmas.powi(2) => {
+                filter.update(p);
+                true
+            }
+            _ => false,
+        };
+        // Watch the sighting nearest the prediction, fused or not, for a change of
+        // course (a bounce, a hit): when a few frames of it run on a course the filter
+        // does not follow, start again from that course rather than smooth through it.
+        // Spurious detections rarely stand nearest the ball three frames running.
         let predicted = filter.position();
-        let near = sightings.iter().copied().filter(|p| {
-            (p - predicted).norm() <= c.search_radius + c.top_speed * self.dt * self.missed as f64
-        });
-        if let Some(found) =
-            self.search
-                .feed(near, t, c.top_speed, c.confirm_tolerance, c.confirm_frames)
-        {
-            let sigma = chain_velocity_sigma(&found, self.dt, c.measurement_noise);
-            filter.restart(found.position, found.velocity, sigma);
+        let reach = c.search_radius + c.top_speed * self.dt * self.missed as f64;
+        let near = nearest
+            .map(|(p, _)| p)
+            .filter(|p| (p - predicted).norm() <= reach);
+        let course = self.search.feed(
+            near.into_iter(),
+            t,
+            c.top_speed,
+            c.confirm_tolerance,
+            c.course_confirm_frames,
+        );
+        self.outliers = if fused { 0 } else { self.outliers + 1 };
+        if let Some(found) = course {
+            // Two outliers in a row at least: one stray detection never turns the ball.
+            if self.outliers >= 2
+                && (found.velocity - filter.velocity()).norm() > c.course_change_speed
+            {
+                let sigma = chain_velocity_sigma(&found, self.dt, c.measurement_noise);
+                filter.restart(found.position, found.velocity, sigma);
+                self.missed = 0;
+                return;
+            }
+        }
+        if fused {
             self.missed = 0;
-        } else if self.missed > c.lost_frames {
-            self.filter = None;
+        } else {
+            self.missed += 1;
+            if self.missed > c.lost_frames {
+                self.filter = None;
+            }
         }
     }
 

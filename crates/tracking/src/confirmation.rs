@@ -60,23 +60,25 @@ impl Confirmation {
                 })
                 .map(|(c, miss, _)| (c, miss))
                 .min_by(|a, b| a.1.total_cmp(&b.1));
-            next.push(match continued {
-                Some((c, _)) => Candidate {
+            if let Some((c, _)) = continued {
+                next.push(Candidate {
                     position: p,
                     velocity: (p - c.first) / (t - c.first_t),
                     first: c.first,
                     first_t: c.first_t,
                     t,
                     count: c.count + 1,
-                },
-                None => Candidate {
-                    position: p,
-                    velocity: Vec2::zeros(),
-                    first: p,
-                    first_t: t,
-                    t,
-                    count: 1,
-                },
+                });
+            }
+            // Every sighting also starts a chain of its own: the object may have changed
+            // course just before it.
+            next.push(Candidate {
+                position: p,
+                velocity: Vec2::zeros(),
+                first: p,
+                first_t: t,
+                t,
+                count: 1,
             });
         }
         let found = next
