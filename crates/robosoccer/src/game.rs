@@ -9,7 +9,7 @@ use serde::Serialize;
 use sim::{perception, DetectionNoise, MatchEvent, Referee, SimConfig, Simulator};
 use std::time::{Duration, Instant};
 use team::{team_by_name, Brain, Team, UnknownTeam};
-use tracking::{Tracker, TrackerConfig, WorldModel};
+use tracking::{Association, IdentityAudit, Tracker, TrackerConfig, WorldModel};
 
 /// What the agents perceive the world through.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -45,6 +45,8 @@ pub struct MatchConfig {
     pub realtime: bool,
     pub sim: SimConfig,
     pub noise: DetectionNoise,
+    /// How the trackers match detections to robots (`detections` perception).
+    pub association: Association,
 }
 
 impl Default for MatchConfig {
@@ -59,6 +61,7 @@ impl Default for MatchConfig {
             realtime: false,
             sim: SimConfig::default(),
             noise: DetectionNoise::default(),
+            association: Association::Gated,
         }
     }
 }
@@ -85,6 +88,8 @@ pub struct Match {
     events: Vec<MatchEvent>,
     /// Commands a brain produced that the simulator refused (not finite).
     refused_commands: u64,
+    /// Each team's tracker checked against the truth (`detections` perception).
+    audits: [IdentityAudit; 2],
 }
 
 impl Match {
@@ -115,7 +120,10 @@ impl Match {
                 .map(|n| teams[i].brain(n as u8, &profile))
                 .collect::<Vec<_>>()
         });
-        let tracker_config = TrackerConfig::for_profile(&profile);
+        let tracker_config = TrackerConfig {
+            association: config.association,
+            ..TrackerConfig::for_profile(&profile)
+        };
         let trackers = TeamColor::BOTH.map(|c| Tracker::new(c, &profile, tracker_config));
         let mut game = Match {
             config,
@@ -129,6 +137,7 @@ impl Match {
             seen_resets: 0,
             events: Vec::new(),
             refused_commands: 0,
+            audits: Default::default(),
         };
         let events = game.referee.start(&mut game.sim);
         game.events.extend(events);
@@ -195,10 +204,14 @@ impl Match {
                 );
                 let signs = TeamColor::BOTH.map(|c| self.referee.attack_sign(c));
                 let [blue, yellow] = &mut self.trackers;
-                [
+                let models = [
                     blue.update(&frame, signs[0]),
                     yellow.update(&frame, signs[1]),
-                ]
+                ];
+                for (audit, model) in self.audits.iter_mut().zip(&models) {
+                    audit.observe(model, &state);
+                }
+                models
             }
         };
         for color in TeamColor::BOTH {
@@ -231,6 +244,11 @@ impl Match {
             }
         }
         MatchReport::new(&self, started.elapsed().as_secs_f64())
+    }
+
+    /// How each team's tracker kept identities (blue, yellow); all zero in `truth`.
+    pub fn audits(&self) -> &[IdentityAudit; 2] {
+        &self.audits
     }
 
     pub fn refused_commands(&self) -> u64 {

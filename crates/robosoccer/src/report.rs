@@ -6,6 +6,7 @@ use serde::Serialize;
 use serde_json::Value;
 use sim::{MatchEvent, MatchEventKind, TeamStats};
 use std::fmt::Write;
+use tracking::IdentityAudit;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct Score {
@@ -17,6 +18,13 @@ pub struct Score {
 pub struct Stats {
     pub home: TeamStats,
     pub away: TeamStats,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Tracking {
+    pub association: String,
+    pub home: IdentityAudit,
+    pub away: IdentityAudit,
 }
 
 /// Everything `robosoccer match` reports. Home is blue, away is yellow.
@@ -33,6 +41,9 @@ pub struct MatchReport {
     #[serde(serialize_with = "events_by_side")]
     pub events: Vec<MatchEvent>,
     pub stats: Stats,
+    /// How each team's tracker kept the robots' identities (`detections` perception).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tracking: Option<Tracking>,
     pub sim_time_s: f64,
     pub wall_time_s: f64,
 }
@@ -87,6 +98,14 @@ impl MatchReport {
                 home: *referee.stats(TeamColor::Blue),
                 away: *referee.stats(TeamColor::Yellow),
             },
+            tracking: (game.config().perception == crate::Perception::Detections).then(|| {
+                let [home, away] = game.audits().clone();
+                Tracking {
+                    association: game.config().association.name().to_string(),
+                    home,
+                    away,
+                }
+            }),
             sim_time_s: game.time(),
             wall_time_s,
         }

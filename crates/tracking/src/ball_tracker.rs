@@ -139,14 +139,18 @@ impl BallTracker {
         let c = self.config;
         let Some(filter) = &mut self.filter else {
             // No ball: believe one only once it has been seen on a consistent course.
-            if let Some(found) = self.search.feed(
-                sightings.iter().copied(),
-                t,
-                c.top_speed,
-                c.confirm_tolerance,
-                c.confirm_frames,
-            ) {
-                self.start(found);
+            if let Some(found) = self
+                .search
+                .feed(
+                    sightings.iter().copied(),
+                    t,
+                    c.top_speed,
+                    c.confirm_tolerance,
+                    c.confirm_frames,
+                )
+                .first()
+            {
+                self.start(*found);
             }
             return;
         };
@@ -176,13 +180,17 @@ impl BallTracker {
         let near = nearest
             .map(|(p, _)| p)
             .filter(|p| (p - predicted).norm() <= reach);
-        let course = self.search.feed(
-            near.into_iter(),
-            t,
-            c.top_speed,
-            c.confirm_tolerance,
-            c.course_confirm_frames,
-        );
+        let course = self
+            .search
+            .feed(
+                near.into_iter(),
+                t,
+                c.top_speed,
+                c.confirm_tolerance,
+                c.course_confirm_frames,
+            )
+            .first()
+            .copied();
         self.outliers = if fused { 0 } else { self.outliers + 1 };
         if let Some(found) = course {
             // Two outliers in a row at least: one stray detection never turns the ball.

@@ -33,8 +33,8 @@ impl Confirmation {
     /// Extends the chains with this frame's `sightings`: a sighting within `tolerance`
     /// of where a chain's motion leads continues it (a chain of one sighting, whose motion
     /// is unknown, reaches as far as `max_speed` allows); any other starts a chain; chains
-    /// not continued end. Returns the longest chain seen in `frames` frames or more, and
-    /// then starts afresh.
+    /// not continued end. Returns the chains seen in `frames` frames or more, longest
+    /// first, and then starts afresh if there were any.
     pub fn feed(
         &mut self,
         sightings: impl Iterator<Item = Vec2>,
@@ -42,7 +42,7 @@ impl Confirmation {
         max_speed: f64,
         tolerance: f64,
         frames: u32,
-    ) -> Option<Candidate> {
+    ) -> Vec<Candidate> {
         let mut next = Vec::new();
         for p in sightings {
             let continued = self
@@ -81,12 +81,10 @@ impl Confirmation {
                 count: 1,
             });
         }
-        let found = next
-            .iter()
-            .filter(|c| c.count >= frames)
-            .max_by_key(|c| c.count)
-            .copied();
-        self.candidates = if found.is_some() { Vec::new() } else { next };
+        let mut found: Vec<Candidate> =
+            next.iter().filter(|c| c.count >= frames).copied().collect();
+        found.sort_by(|a, b| b.count.cmp(&a.count));
+        self.candidates = if found.is_empty() { next } else { Vec::new() };
         found
     }
 }
@@ -99,14 +97,16 @@ mod tests {
     fn a_steady_course_is_confirmed_and_scattered_points_are_not() {
         let mut c = Confirmation::default();
         let v = Vec2::new(900.0, 0.0);
-        let mut found = None;
+        let mut found = Vec::new();
         for k in 0..3 {
             let t = k as f64 / 30.0;
             // The object, and one far-away speck that lands somewhere new each frame.
             let speck = Vec2::new(-500.0 + 300.0 * k as f64, 400.0 * (k % 2) as f64);
             found = c.feed([v * t, speck].into_iter(), t, 1000.0, 20.0, 3);
         }
-        let found = found.expect("three consecutive sightings on a line");
+        let found = found
+            .first()
+            .expect("three consecutive sightings on a line");
         assert!((found.position - v * (2.0 / 30.0)).norm() < 1e-9);
         assert!((found.velocity - v).norm() < 1e-6);
     }

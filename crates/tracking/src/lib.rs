@@ -3,7 +3,9 @@
 //!
 //! # Layout
 //!
-//! - [`association`]: the paper's greedy minimum-distance data association.
+//! - [`association`]: the paper's greedy minimum-distance data association, and the
+//!   optimal (Hungarian) one.
+//! - [`audit`]: identity swaps and lost robots, against the simulator's truth.
 //! - [`ball_filter`]: the paper's five-variable friction EKF of the ball and its
 //!   closed-form prediction.
 //! - [`ball_tracker`]: the EKF fed with the detection that fits, and the search for a
@@ -17,6 +19,7 @@
 //!   `truth` perception, straight from the simulator's state.
 
 pub mod association;
+pub mod audit;
 pub mod ball_filter;
 pub mod ball_tracker;
 pub mod confirmation;
@@ -24,6 +27,7 @@ pub mod robot_filter;
 mod tracker;
 mod world_model;
 
+pub use audit::IdentityAudit;
 pub use ball_tracker::BallTrackerConfig;
-pub use tracker::{Tracker, TrackerConfig};
+pub use tracker::{Association, Tracker, TrackerConfig};
 pub use world_model::{lambda_for_deceleration, BallEstimate, RobotEstimate, WorldModel};

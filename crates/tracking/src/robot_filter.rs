@@ -88,23 +88,44 @@ impl RobotFilter {
     }
 
     /// Standard deviation, on one axis, of a measurement at `t` around the prediction.
+    /// (Also: how far, in these units, a measurement lies from the prediction tells a
+    /// likely one from a suspicious one.)
     pub fn innovation_sigma(&self, t: f64, noise: &MotionNoise) -> f64 {
         (self.predicted_covariance(t, noise)[(0, 0)] + noise.measurement.powi(2)).sqrt()
     }
 
     /// Takes the measurement `z` at `t`.
     pub fn update(&mut self, t: f64, z: Vec2, noise: &MotionNoise) {
+        self.update_with(t, z, noise, true);
+    }
+
+    /// Takes the measurement `z` at `t` for the position only, leaving the velocity as
+    /// predicted: for a measurement that may be a spurious detection, which would
+    /// otherwise kick the velocity far off.
+    pub fn update_position(&mut self, t: f64, z: Vec2, noise: &MotionNoise) {
+        self.update_with(t, z, noise, false);
+    }
+
+    fn update_with(&mut self, t: f64, z: Vec2, noise: &MotionNoise, velocity: bool) {
         let p = self.predicted_covariance(t, noise);
         let predicted = self.predict(t);
         let s = p[(0, 0)] + noise.measurement.powi(2);
-        let gain = (p[(0, 0)] / s, p[(1, 0)] / s);
+        let gain = (p[(0, 0)] / s, if velocity { p[(1, 0)] / s } else { 0.0 });
         let innovation = z - predicted;
         self.velocity += innovation * gain.1;
         self.position = predicted + innovation * gain.0;
         let h_p = Matrix2::new(p[(0, 0)], p[(0, 1)], 0.0, 0.0);
         let k_h_p = Matrix2::new(gain.0, 0.0, gain.1, 0.0) * h_p;
         self.covariance = p - k_h_p;
+        // Keep it symmetric (a position-only update changes only the first row).
+        self.covariance[(1, 0)] = self.covariance[(0, 1)];
         self.t = t;
+        // A collision can kick the estimate; no robot outruns its motors.
+        let speed = self.velocity.norm();
+        let top = 1.2 * noise.unknown_speed;
+        if speed > top {
+            self.velocity *= top / speed;
+        }
     }
 }
 

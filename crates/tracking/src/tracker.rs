@@ -3,12 +3,12 @@
 //! position, confirming a new ball over a few consecutive frames so that spurious
 //! detections never become the ball.
 
-use crate::association::greedy_associate_within;
+use crate::association::{greedy_assign, optimal_assign};
 use crate::ball_tracker::{BallTracker, BallTrackerConfig};
 use crate::confirmation::Confirmation;
 use crate::robot_filter::{MotionNoise, RobotFilter};
 use crate::world_model::{BallEstimate, RobotEstimate, WorldModel};
-use field::{DetectionFrame, Field, Pose, Profile, RobotId, TeamColor, Vec2};
+use field::{geometry, DetectionFrame, Field, Pose, Profile, RobotId, TeamColor, Vec2};
 use serde::{Deserialize, Serialize};
 
 /// How robot detections are matched to tracks.
@@ -18,10 +18,44 @@ pub enum Association {
     /// The paper's scheme: greedy matching against the previous positions within the
     /// one-frame displacement bound; unmatched robots stay where they were.
     Greedy,
-    /// Greedy matching against motion-predicted positions, with the bound growing with
-    /// the time a robot has gone unseen, so that a robot at full speed past a missed
-    /// frame is still found.
+    /// Greedy matching against the predictions of each robot's motion filter, inside a
+    /// gate that follows the filter's uncertainty (so that a robot at full speed past a
+    /// missed frame is still found), and lost robots found again by confirmation.
     Gated,
+    /// As [`Association::Gated`], with the assignment that minimises the total distance
+    /// (the Hungarian method) instead of the greedy one.
+    Optimal,
+}
+
+impl Association {
+    pub const NAMES: [&'static str; 3] = ["greedy", "gated", "optimal"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Association::Greedy => "greedy",
+            Association::Gated => "gated",
+            Association::Optimal => "optimal",
+        }
+    }
+
+    /// Whether robots are followed by their motion filters (all but the paper's).
+    fn filtered(self) -> bool {
+        self != Association::Greedy
+    }
+}
+
+impl std::str::FromStr for Association {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        [
+            Association::Greedy,
+            Association::Gated,
+            Association::Optimal,
+        ]
+        .into_iter()
+        .find(|a| a.name() == s)
+        .ok_or_else(|| format!("unknown association '{s}' (valid: greedy, gated, optimal)"))
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -39,6 +73,9 @@ pub struct TrackerConfig {
     pub robot_top_speed: f64,
     /// The gate's radius in standard deviations of the predicted measurement.
     pub gate_sigmas: f64,
+    /// A match farther than this many standard deviations is held back until the next
+    /// frame's match, as far out, agrees with it.
+    pub suspicious_sigmas: f64,
     /// Frames unseen after which a robot is lost and must be found again.
     pub robot_lost_frames: u32,
     /// Consecutive frames on a consistent course that find a lost robot again, and how
@@ -60,7 +97,8 @@ impl Default for TrackerConfig {
             robot_acceleration_noise: 3000.0,
             robot_measurement_noise: 3.0,
             robot_top_speed: 900.0,
-            gate_sigmas: 5.0,
+            gate_sigmas: 6.0,
+            suspicious_sigmas: 3.0,
             robot_lost_frames: 3,
             robot_confirm_frames: 3,
             robot_confirm_tolerance: 20.0,
@@ -102,6 +140,8 @@ struct RobotTrack {
     filter: RobotFilter,
     /// The search for this robot while it is lost.
     search: Confirmation,
+    /// The last match, held back because it lay far out in the gate, and its time.
+    held_back: Option<(Vec2, f64)>,
 }
 
 /// One team's tracker.
@@ -154,6 +194,7 @@ impl Tracker {
                 last_seen: t,
                 filter: RobotFilter::at(pose.position, t, &self.config.motion_noise()),
                 search: Confirmation::default(),
+                held_back: None,
             })
             .collect();
         self.ball.reset(t, ball);
@@ -193,18 +234,19 @@ impl Tracker {
         anchors.clear();
         anchors.extend(tracks.iter().map(|&i| {
             let r = &self.robots[i];
-            match config.association {
-                Association::Greedy => r.position,
-                Association::Gated => r.filter.predict(t),
+            if config.association.filtered() {
+                r.filter.predict(t)
+            } else {
+                r.position
             }
         }));
         let noise = config.motion_noise();
-        let matches = greedy_associate_within(anchors, points, |k| match config.association {
+        let bound = |k: usize| match config.association {
             Association::Greedy => config.max_displacement,
             // The gate follows the filter's uncertainty, which grows while a robot is
             // unseen; never beyond what the robot could have covered since. A lost robot
             // is not matched frame by frame: it has to be found again (below).
-            Association::Gated => {
+            Association::Gated | Association::Optimal => {
                 let r = &self.robots[tracks[k]];
                 let unseen = unseen_frames(r);
                 if unseen > config.robot_lost_frames as f64 {
@@ -214,7 +256,24 @@ impl Tracker {
                     (config.gate_sigmas * sigma).min(config.max_displacement * unseen)
                 }
             }
-        });
+        };
+        // Filtered robots are measured against the last frame's stretch of their
+        // predicted path: a robot may have stopped dead against another (a collision)
+        // during the frame, or kept going. (Not the whole way back to where it was last
+        // seen: in a train of robots, the next one stands there now.)
+        let cost = |k: usize, j: usize| {
+            let d = if config.association.filtered() {
+                let step = self.robots[tracks[k]].filter.velocity() * period;
+                geometry::distance_to_segment(points[j], anchors[k] - step, anchors[k])
+            } else {
+                (points[j] - anchors[k]).norm()
+            };
+            (d <= bound(k)).then_some(d)
+        };
+        let matches = match config.association {
+            Association::Optimal => optimal_assign(tracks.len(), points.len(), cost, bound),
+            _ => greedy_assign(tracks.len(), points.len(), cost),
+        };
         for (k, &i) in tracks.iter().enumerate() {
             let Some(j) = matches[k] else { continue };
             let track = &mut self.robots[i];
@@ -227,8 +286,33 @@ impl Tracker {
                     }
                     track.position = points[j];
                 }
-                Association::Gated => {
-                    track.filter.update(t, points[j], &noise);
+                Association::Gated | Association::Optimal => {
+                    // A match far out in the gate may be a spurious detection standing in
+                    // for a missed robot: it is held back, and believed only if the next
+                    // frame's match, also far out, agrees with it (a collision, a sudden
+                    // start); then the robot's motion starts again from the two.
+                    let sigma = track.filter.innovation_sigma(t, &noise);
+                    let far = (points[j] - anchors[k]).norm() > config.suspicious_sigmas * sigma;
+                    match (far, track.held_back) {
+                        (false, _) => {
+                            track.filter.update(t, points[j], &noise);
+                            track.held_back = None;
+                        }
+                        (true, Some((q, tq)))
+                            if t > tq
+                                && (points[j] - q).norm()
+                                    <= config.max_displacement
+                                        * ((t - tq) / period).round().max(1.0) =>
+                        {
+                            let velocity = (points[j] - q) / (t - tq);
+                            track.filter = RobotFilter::moving(points[j], velocity, t, &noise);
+                            track.held_back = None;
+                        }
+                        (true, _) => {
+                            track.held_back = Some((points[j], t));
+                            continue;
+                        }
+                    }
                     track.position = points[j];
                     track.velocity = track.filter.velocity();
                 }
@@ -241,7 +325,7 @@ impl Tracker {
             track.last_seen = t;
             track.search.clear();
         }
-        if config.association == Association::Gated {
+        if config.association.filtered() {
             self.find_lost_robots(&tracks[..], &points[..], &matches, t);
         }
         self.scratch = scratch;
@@ -265,6 +349,10 @@ impl Tracker {
         for j in matches.iter().flatten() {
             taken[*j] = true;
         }
+        // Every lost robot's confirmed chains, then the closest pairs of robot and
+        // chain first, one robot per chain: two robots lost in one cluster are told
+        // apart by where each was last seen.
+        let mut offers: Vec<(f64, usize, crate::confirmation::Candidate)> = Vec::new();
         for &i in tracks {
             let track = &mut self.robots[i];
             let unseen = ((t - track.last_seen) / period).round();
@@ -278,31 +366,46 @@ impl Tracker {
                 .zip(&taken)
                 .filter(|(p, taken)| !**taken && (**p - last).norm() <= reach)
                 .map(|(p, _)| *p);
-            if let Some(found) = track.search.feed(
+            for found in track.search.feed(
                 near,
                 t,
                 config.robot_top_speed + config.robot_confirm_tolerance / period,
                 config.robot_confirm_tolerance,
                 config.robot_confirm_frames,
             ) {
-                track.filter = RobotFilter::moving(found.position, found.velocity, t, &noise);
-                track.position = found.position;
-                track.velocity = found.velocity;
-                track.last_seen = t;
+                offers.push(((found.position - last).norm(), i, found));
             }
+        }
+        offers.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut claimed: Vec<Vec2> = Vec::new();
+        let mut found_again: Vec<usize> = Vec::new();
+        for (_, i, found) in offers {
+            if found_again.contains(&i) || claimed.contains(&found.position) {
+                continue;
+            }
+            claimed.push(found.position);
+            found_again.push(i);
+            let track = &mut self.robots[i];
+            track.filter = RobotFilter::moving(found.position, found.velocity, t, &noise);
+            track.position = found.position;
+            track.velocity = found.velocity;
+            track.last_seen = t;
         }
     }
 
     fn model(&self, attack_sign: f64) -> WorldModel {
         let period = self.frame_period;
         let association = self.config.association;
+        let lost_frames = self.config.robot_lost_frames;
         let estimate = |r: &RobotTrack| RobotEstimate {
             id: r.id,
-            // An unseen robot is where its motion has taken it (the paper's greedy scheme
-            // assumes it stationary).
-            position: match association {
-                Association::Greedy => r.position,
-                Association::Gated => r.filter.predict(self.t),
+            // An unseen robot is where its motion has taken it, up to when it was lost
+            // (the paper's greedy scheme assumes it stationary).
+            position: if association.filtered() {
+                let lost_after = r.filter.time() + lost_frames as f64 * period;
+                r.filter.predict(self.t.min(lost_after))
+            } else {
+                r.position
             },
             heading: r.heading,
             velocity: r.velocity,
