@@ -83,7 +83,7 @@ impl Confirmation {
         }
         let mut found: Vec<Candidate> =
             next.iter().filter(|c| c.count >= frames).copied().collect();
-        found.sort_by(|a, b| b.count.cmp(&a.count));
+        found.sort_by_key(|c| std::cmp::Reverse(c.count));
         self.candidates = if found.is_empty() { next } else { Vec::new() };
         found
     }
