@@ -7,7 +7,7 @@ use crate::association::{greedy_assign, optimal_assign};
 use crate::ball_tracker::{BallTracker, BallTrackerConfig};
 use crate::confirmation::Confirmation;
 use crate::robot_filter::{MotionNoise, RobotFilter};
-use crate::world_model::{BallEstimate, RobotEstimate, WorldModel};
+use crate::world_model::{heading_from_motion, BallEstimate, RobotEstimate, WorldModel};
 use field::{geometry, DetectionFrame, Field, Pose, Profile, RobotId, TeamColor, Vec2};
 use serde::{Deserialize, Serialize};
 
@@ -156,6 +156,8 @@ pub struct Tracker {
     t: f64,
     /// Per-frame buffers, kept to spare the allocator.
     scratch: Scratch,
+    /// Keep the patch headings of the opponents too.
+    all_headings: bool,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -167,6 +169,15 @@ struct Scratch {
 }
 
 impl Tracker {
+    /// An observer's tracker: every robot's patch heading is kept (for tools that watch
+    /// a match from outside, like `robosoccer track`); its models are from blue's side.
+    pub fn observer(profile: &Profile, config: TrackerConfig) -> Tracker {
+        Tracker {
+            all_headings: true,
+            ..Tracker::new(TeamColor::Blue, profile, config)
+        }
+    }
+
     pub fn new(team: TeamColor, profile: &Profile, config: TrackerConfig) -> Tracker {
         Tracker {
             team,
@@ -177,6 +188,7 @@ impl Tracker {
             ball: BallTracker::new(config.ball, profile.frame_period()),
             t: 0.0,
             scratch: Scratch::default(),
+            all_headings: false,
         }
     }
 
@@ -189,7 +201,7 @@ impl Tracker {
             .map(|(id, pose)| RobotTrack {
                 id: *id,
                 position: pose.position,
-                heading: (id.team == self.team).then_some(pose.heading),
+                heading: (self.all_headings || id.team == self.team).then_some(pose.heading),
                 velocity: Vec2::zeros(),
                 last_seen: t,
                 filter: RobotFilter::at(pose.position, t, &self.config.motion_noise()),
@@ -317,7 +329,7 @@ impl Tracker {
                     track.velocity = track.filter.velocity();
                 }
             }
-            if track.id.team == self.team {
+            if self.all_headings || track.id.team == self.team {
                 if let Some(h) = headings[j] {
                     track.heading = Some(h);
                 }
@@ -407,7 +419,7 @@ impl Tracker {
             } else {
                 r.position
             },
-            heading: r.heading,
+            heading: r.heading.or_else(|| heading_from_motion(r.velocity)),
             velocity: r.velocity,
             confidence: 0.8f64.powf(((self.t - r.last_seen) / period).round()),
         };

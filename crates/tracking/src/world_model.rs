@@ -111,6 +111,14 @@ impl BallEstimate {
     }
 }
 
+/// Speed above which a robot's direction of motion stands for its heading, mm/s.
+const MOVING: f64 = 150.0;
+
+/// The heading of a robot without a patch, from its velocity, while it moves.
+pub fn heading_from_motion(velocity: Vec2) -> Option<f64> {
+    (velocity.norm() > MOVING).then(|| velocity.y.atan2(velocity.x))
+}
+
 /// The friction factor that makes the paper's model match a constant deceleration
 /// `deceleration` (mm/s^2) at `speed` over one `time_step`.
 pub fn lambda_for_deceleration(speed: f64, deceleration: f64, time_step: f64) -> f64 {
@@ -125,7 +133,9 @@ pub fn lambda_for_deceleration(speed: f64, deceleration: f64, time_step: f64) ->
 pub struct RobotEstimate {
     pub id: RobotId,
     pub position: Vec2,
-    /// Known for robots with a patch (ours); `None` for opponents.
+    /// From the patch for robots that carry one (ours); for opponents, the direction of
+    /// motion while they move (a differential-drive robot moves along its heading, or
+    /// against it), `None` while they stand.
     pub heading: Option<f64>,
     /// mm/s.
     pub velocity: Vec2,
@@ -162,7 +172,11 @@ impl WorldModel {
         let estimate = |r: &field::RobotState| RobotEstimate {
             id: r.id,
             position: r.pose.position,
-            heading: (r.id.team == team).then_some(r.pose.heading),
+            heading: if r.id.team == team {
+                Some(r.pose.heading)
+            } else {
+                heading_from_motion(r.velocity)
+            },
             velocity: r.velocity,
             confidence: 1.0,
         };

@@ -57,6 +57,8 @@ struct Run {
     ball_close: f64,
     ball_worst: f64,
     ball_always_known: bool,
+    /// Median error of the opponents' headings from motion (up to driving backwards), rad.
+    opponent_heading_median: f64,
 }
 
 fn run(seed: u64, config: TrackerConfig) -> Run {
@@ -69,6 +71,7 @@ fn run(seed: u64, config: TrackerConfig) -> Run {
     tracker.reset(0.0, &poses, Some(start.ball.position));
     let (mut close, mut total, mut final_error) = (0usize, 0usize, 0.0f64);
     let (mut ball_close, mut ball_worst, mut ball_always_known) = (0usize, 0.0f64, true);
+    let mut heading_errors = Vec::new();
     let frames = 30 * 60;
     for frame in 1..=frames {
         let state = truth(frame as f64 / 30.0);
@@ -82,9 +85,19 @@ fn run(seed: u64, config: TrackerConfig) -> Run {
             total += 1;
             final_error = final_error.max(error);
         }
-        // Our robots carry patches; the opponents' headings are withheld.
+        // Our robots carry patches; the opponents' patches are not read: their heading
+        // comes from their motion, along or against the way they drive.
         assert!(model.ours.iter().all(|r| r.heading.is_some()));
-        assert!(model.opponents.iter().all(|r| r.heading.is_none()));
+        for r in &model.opponents {
+            let real = state.robot(r.id).expect("on the field");
+            // (None at the start, before the filter has seen them move.)
+            let Some(heading) = r.heading else { continue };
+            let off = field::normalize_angle(heading - real.pose.heading).abs();
+            let off = off.min(std::f64::consts::PI - off);
+            if r.confidence >= 1.0 {
+                heading_errors.push(off);
+            }
+        }
         match model.ball {
             Some(ball) => {
                 ball_worst = ball_worst.max(ball.position.norm());
@@ -93,7 +106,9 @@ fn run(seed: u64, config: TrackerConfig) -> Run {
             None => ball_always_known = false,
         }
     }
+    heading_errors.sort_by(f64::total_cmp);
     Run {
+        opponent_heading_median: heading_errors[heading_errors.len() / 2],
         robots_close: close as f64 / total as f64,
         final_error,
         ball_close: ball_close as f64 / frames as f64,
@@ -108,8 +123,8 @@ fn identities_survive_misses_and_spurious_detections() {
     for seed in 1..=4 {
         let r = run(seed, TrackerConfig::for_profile(&profile));
         eprintln!(
-            "seed {seed}: robots within 30 mm {:.4}, final error {:.1} mm; ball within 15 mm {:.4}, worst {:.1} mm",
-            r.robots_close, r.final_error, r.ball_close, r.ball_worst
+            "seed {seed}: robots within 30 mm {:.4}, final error {:.1} mm; ball within 15 mm {:.4}, worst {:.1} mm; opponent heading from motion, median error {:.3} rad",
+            r.robots_close, r.final_error, r.ball_close, r.ball_worst, r.opponent_heading_median
         );
         // Momentary excursions happen (a spurious detection wins a frame in which the
         // real robot was missed); a swap or a lost robot would stay hundreds of mm off.
@@ -119,5 +134,10 @@ fn identities_survive_misses_and_spurious_detections() {
         assert!(r.ball_always_known, "seed {seed}");
         assert!(r.ball_close > 0.98, "seed {seed}: {}", r.ball_close);
         assert!(r.ball_worst < 100.0, "seed {seed}: {}", r.ball_worst);
+        assert!(
+            r.opponent_heading_median < 0.15,
+            "seed {seed}: {}",
+            r.opponent_heading_median
+        );
     }
 }
