@@ -2,7 +2,7 @@
 //! brains -> commands -> physics, with the referee watching (the paper's Figure 2).
 
 use crate::report::MatchReport;
-use field::{FieldProfile, Pose, Profile, RobotCommand, RobotId, TeamColor};
+use field::{DetectionFrame, FieldProfile, Pose, Profile, RobotCommand, RobotId, TeamColor};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -90,6 +90,8 @@ pub struct Match {
     refused_commands: u64,
     /// Each team's tracker checked against the truth (`detections` perception).
     audits: [IdentityAudit; 2],
+    /// The last frame's detections (`detections` perception).
+    last_detections: Option<DetectionFrame>,
 }
 
 impl Match {
@@ -138,6 +140,7 @@ impl Match {
             events: Vec::new(),
             refused_commands: 0,
             audits: Default::default(),
+            last_detections: None,
         };
         let events = game.referee.start(&mut game.sim);
         game.events.extend(events);
@@ -211,6 +214,7 @@ impl Match {
                 for (audit, model) in self.audits.iter_mut().zip(&models) {
                     audit.observe(model, &state);
                 }
+                self.last_detections = Some(frame);
                 models
             }
         };
@@ -230,12 +234,17 @@ impl Match {
         self.events.extend(events);
     }
 
-    /// Plays to the end, calling `progress` with the simulation time after every frame.
-    pub fn run(mut self, mut progress: impl FnMut(f64)) -> MatchReport {
+    /// The detections the trackers saw in the last frame (`detections` perception).
+    pub fn last_detections(&self) -> Option<&DetectionFrame> {
+        self.last_detections.as_ref()
+    }
+
+    /// Plays to the end, calling `after_frame` after every frame.
+    pub fn run(mut self, mut after_frame: impl FnMut(&Match)) -> MatchReport {
         let started = Instant::now();
         while !self.is_finished() {
             self.step_frame();
-            progress(self.sim.time());
+            after_frame(&self);
             if self.config.realtime {
                 let ahead = self.sim.time() - started.elapsed().as_secs_f64();
                 if ahead > 0.0 {

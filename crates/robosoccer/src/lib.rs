@@ -7,11 +7,13 @@
 //! - [`game`]: one match: simulator, referee, perception, one tracker and one set of
 //!   brains per team, frame by frame; and its report.
 //! - [`report`]: the match report as JSON and as a human summary.
+//! - [`track`]: tracking a recorded stream of detection frames (`robosoccer track`).
 //! - [`bench`]: whole-pipeline speed figures (`robosoccer bench`).
 
 pub mod bench;
 pub mod game;
 pub mod report;
+pub mod track;
 
 pub use game::{Match, MatchConfig, MatchError, Perception};
 pub use report::MatchReport;

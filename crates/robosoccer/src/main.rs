@@ -6,9 +6,13 @@ use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use field::FieldProfile;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use robosoccer::{bench, Match, MatchConfig, Perception};
+use robosoccer::{bench, track, Match, MatchConfig, Perception};
+use std::fs::File;
+use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
+use tracking::{Association, TrackerConfig};
 
 #[derive(Parser)]
 #[command(
@@ -27,6 +31,29 @@ enum Command {
     Match(MatchArgs),
     /// Measure whole-pipeline speed: simulated seconds per wall second.
     Bench(BenchArgs),
+    /// Track a recorded stream of detection frames (JSON lines) and print the tracks.
+    Track(TrackArgs),
+}
+
+#[derive(Args)]
+struct TrackArgs {
+    /// Detection frames, one JSON object per line (`-` for standard input).
+    input: PathBuf,
+    /// Predict the ball this many seconds ahead.
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.5, value_parser = parse_horizon)]
+    predict: f64,
+    /// How detections are matched to robots.
+    #[arg(long, default_value = "gated", value_parser = PossibleValuesParser::new(Association::NAMES))]
+    assoc: String,
+    /// Field profile (the frame rate and the robots' top speed).
+    #[arg(long, default_value = "robocup97", value_parser = PossibleValuesParser::new(FieldProfile::NAMES))]
+    field: String,
+    /// Robots per team to look for at the start (default: the field profile's).
+    #[arg(long, value_name = "N")]
+    robots: Option<usize>,
+    /// Print one JSON object per frame instead of a line of text.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -77,6 +104,13 @@ struct MatchArgs {
     /// Pace the match to the wall clock.
     #[arg(long)]
     realtime: bool,
+    /// How the trackers match detections to robots.
+    #[arg(long, default_value = "gated", value_parser = PossibleValuesParser::new(Association::NAMES))]
+    assoc: String,
+    /// Write every frame's detections to FILE, one JSON object per line (for
+    /// `robosoccer track`; `detections` perception).
+    #[arg(long, value_name = "FILE")]
+    detections_out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -103,6 +137,13 @@ impl GameArgs {
 fn parse_seed(s: &str) -> Result<u64, String> {
     s.parse::<u64>()
         .map_err(|_| format!("expected a whole number from 0 to {}", u64::MAX))
+}
+
+fn parse_horizon(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(d) if d.is_finite() && d >= 0.0 => Ok(d),
+        _ => Err("expected a number of seconds, 0 or more".to_string()),
+    }
 }
 
 fn parse_duration(s: &str) -> Result<f64, String> {
@@ -196,6 +237,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Match(args) => play_match(args),
         Command::Bench(args) => run_bench(args),
+        Command::Track(args) => run_track(args),
     }
 }
 
@@ -215,8 +257,30 @@ fn play_match(args: MatchArgs) -> ExitCode {
         field,
         perception: args.perception.into(),
         realtime: args.realtime,
+        association: match args.assoc.parse() {
+            Ok(a) => a,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        },
         ..args.game.config()
     };
+    if args.detections_out.is_some() && config.perception != Perception::Detections {
+        eprintln!("error: --detections-out needs --perception detections");
+        return ExitCode::from(2);
+    }
+    let mut detections_out = match &args.detections_out {
+        Some(path) => match File::create(path) {
+            Ok(file) => Some((path.clone(), BufWriter::new(file))),
+            Err(e) => {
+                eprintln!("error: cannot write {}: {e}", path.display());
+                return ExitCode::from(2);
+            }
+        },
+        None => None,
+    };
+    let mut write_error = None;
     let game = match Match::new(config) {
         Ok(game) => game,
         Err(e) => {
@@ -235,7 +299,16 @@ fn play_match(args: MatchArgs) -> ExitCode {
     );
     let started = Instant::now();
     let mut shown = false;
-    let report = game.run(|t| {
+    let report = game.run(|game| {
+        if let (Some((_, out)), Some(frame), None) =
+            (&mut detections_out, game.last_detections(), &write_error)
+        {
+            let line = serde_json::to_string(frame).unwrap_or_default();
+            if let Err(e) = writeln!(out, "{line}") {
+                write_error = Some(e);
+            }
+        }
+        let t = game.time();
         if !shown && started.elapsed().as_secs_f64() > 1.0 {
             bar.set_draw_target(ProgressDrawTarget::stderr());
             shown = true;
@@ -244,12 +317,77 @@ fn play_match(args: MatchArgs) -> ExitCode {
         bar.set_message(format!("{t:.0} s"));
     });
     bar.finish_and_clear();
+    if let Some((path, mut out)) = detections_out {
+        if let Some(e) = write_error.or_else(|| out.flush().err()) {
+            eprintln!("error: writing {}: {e}", path.display());
+            return ExitCode::from(1);
+        }
+    }
     if args.json {
         println!("{}", report.to_json());
     } else {
         println!("{}", report.summary());
     }
     ExitCode::SUCCESS
+}
+
+fn run_track(args: TrackArgs) -> ExitCode {
+    let profile = match field_profile(&args.field) {
+        Ok(f) => f.profile(),
+        Err(code) => return code,
+    };
+    let association = match args.assoc.parse() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let config = TrackerConfig {
+        association,
+        ..TrackerConfig::for_profile(&profile)
+    };
+    let name = args.input.display().to_string();
+    let reader: Box<dyn BufRead> = if name == "-" {
+        Box::new(std::io::stdin().lock())
+    } else {
+        match File::open(&args.input) {
+            Ok(file) => Box::new(BufReader::new(file)),
+            Err(e) => {
+                eprintln!("error: cannot read {name}: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    };
+    let stdout = std::io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    let mut broken_pipe = false;
+    let per_team = args.robots.unwrap_or(profile.robots_per_team);
+    let result = track::track_lines(reader, &profile, config, args.predict, per_team, |frame| {
+        let line = if args.json {
+            serde_json::to_string(frame).unwrap_or_default()
+        } else {
+            frame.summary()
+        };
+        if !broken_pipe && writeln!(out, "{line}").is_err() {
+            broken_pipe = true;
+        }
+    });
+    let _ = out.flush();
+    match result {
+        Ok(skipped) if skipped.is_empty() => ExitCode::SUCCESS,
+        Ok(skipped) => {
+            for s in &skipped {
+                eprintln!("{name}:{}: skipped: {}", s.line, s.reason);
+            }
+            eprintln!("{name}: {} line(s) skipped", skipped.len());
+            ExitCode::from(1)
+        }
+        Err(e) => {
+            eprintln!("error: reading {name}: {e}");
+            ExitCode::from(2)
+        }
+    }
 }
 
 fn run_bench(args: BenchArgs) -> ExitCode {
