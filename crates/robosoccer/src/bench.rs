@@ -1,8 +1,10 @@
-//! Whole-pipeline speed: simulated seconds per wall second for a whole match.
+//! Whole-pipeline figures: simulated seconds per wall second for a whole match, and how
+//! each association method keeps identities as detections get missed.
 
 use crate::game::{Match, MatchConfig, MatchError, Perception};
 use serde::Serialize;
 use std::time::Instant;
+use tracking::Association;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchResult {
@@ -40,6 +42,52 @@ pub fn run(base: &MatchConfig, modes: &[Perception]) -> Result<Vec<BenchResult>,
             speed,
             wall_s_per_600s_match: 600.0 / speed,
         });
+    }
+    Ok(results)
+}
+
+/// Identity swaps of one association method at one miss rate, over a whole match.
+#[derive(Debug, Clone, Serialize)]
+pub struct AssociationResult {
+    pub association: String,
+    pub miss_rate: f64,
+    /// Swaps seen by the home team's tracker (which follows all the robots).
+    pub swaps: u32,
+    /// Share of robot-frames with an estimate more than 100 mm from its robot.
+    pub wrong_robot_share: f64,
+}
+
+/// Plays `base` in `detections` mode once per method and miss rate and audits the
+/// home team's tracker against the truth.
+pub fn association(
+    base: &MatchConfig,
+    methods: &[Association],
+    miss_rates: &[f64],
+) -> Result<Vec<AssociationResult>, MatchError> {
+    let mut results = Vec::new();
+    for &miss_rate in miss_rates {
+        for &association in methods {
+            let config = MatchConfig {
+                perception: Perception::Detections,
+                association,
+                realtime: false,
+                noise: sim::DetectionNoise {
+                    miss_rate,
+                    ..base.noise
+                },
+                ..base.clone()
+            };
+            let game = Match::new(config)?;
+            let report = game.run(|_| {});
+            let audit = report.tracking.map(|t| t.home).unwrap_or_default();
+            results.push(AssociationResult {
+                association: association.name().to_string(),
+                miss_rate,
+                swaps: audit.swaps,
+                wrong_robot_share: audit.wrong_robot_frames as f64
+                    / audit.robot_frames.max(1) as f64,
+            });
+        }
     }
     Ok(results)
 }

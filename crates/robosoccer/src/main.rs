@@ -117,6 +117,10 @@ struct MatchArgs {
 struct BenchArgs {
     #[command(flatten)]
     game: GameArgs,
+    /// Instead of speed: identity swaps per match for each association method at
+    /// 5, 20 and 40 % missed detections.
+    #[arg(long)]
+    association: bool,
     /// Print one JSON object per mode.
     #[arg(long)]
     json: bool,
@@ -392,6 +396,41 @@ fn run_track(args: TrackArgs) -> ExitCode {
 
 fn run_bench(args: BenchArgs) -> ExitCode {
     let config = args.game.config();
+    if args.association {
+        let methods = [
+            Association::Greedy,
+            Association::Gated,
+            Association::Optimal,
+        ];
+        return match bench::association(&config, &methods, &[0.05, 0.2, 0.4]) {
+            Ok(results) => {
+                if !args.json {
+                    println!(
+                        "{:<8} {:>6} {:>6} {:>14}",
+                        "method", "missed", "swaps", "robot-frames off"
+                    );
+                }
+                for r in results {
+                    if args.json {
+                        println!("{}", serde_json::to_string(&r).unwrap_or_default());
+                    } else {
+                        println!(
+                            "{:<8} {:>5.0}% {:>6} {:>13.2}%",
+                            r.association,
+                            100.0 * r.miss_rate,
+                            r.swaps,
+                            100.0 * r.wrong_robot_share
+                        );
+                    }
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        };
+    }
     match bench::run(&config, &[Perception::Truth, Perception::Detections]) {
         Ok(results) => {
             for r in results {
