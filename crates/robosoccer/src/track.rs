@@ -316,7 +316,8 @@ mod tests {
             &profile,
             TrackerConfig::for_profile(&profile),
             0.5,
-            |f| last = Some(f.clone()),
+            5,
+            |f: &TrackedFrame| last = Some(f.clone()),
         )
         .unwrap();
         assert!(skipped.is_empty());
@@ -350,7 +351,8 @@ this is not json
             &profile,
             TrackerConfig::for_profile(&profile),
             0.5,
-            |f| frames.push(f.clone()),
+            1,
+            |f: &TrackedFrame| frames.push(f.clone()),
         )
         .unwrap();
         let lines: Vec<usize> = skipped.iter().map(|s| s.line).collect();
