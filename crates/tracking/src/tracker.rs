@@ -253,7 +253,7 @@ impl Tracker {
             }
         }));
         let noise = config.motion_noise();
-        let bound = |k: usize| match config.association {
+        let bound_of = |k: usize| match config.association {
             Association::Greedy => config.max_displacement,
             // The gate follows the filter's uncertainty, which grows while a robot is
             // unseen; never beyond what the robot could have covered since. A lost robot
@@ -269,18 +269,29 @@ impl Tracker {
                 }
             }
         };
+        let bounds: Vec<f64> = (0..tracks.len()).map(bound_of).collect();
+        let bound = |k: usize| bounds[k];
         // Filtered robots are measured against the last frame's stretch of their
         // predicted path: a robot may have stopped dead against another (a collision)
         // during the frame, or kept going. (Not the whole way back to where it was last
         // seen: in a train of robots, the next one stands there now.)
+        let steps: Vec<Vec2> = tracks
+            .iter()
+            .map(|&i| self.robots[i].filter.velocity() * period)
+            .collect();
         let cost = |k: usize, j: usize| {
+            let to_anchor = points[j] - anchors[k];
+            // Cheap rejection first: farther than the gate from the whole stretch.
+            let reach = bounds[k] + steps[k].norm();
+            if to_anchor.norm_squared() > reach * reach {
+                return None;
+            }
             let d = if config.association.filtered() {
-                let step = self.robots[tracks[k]].filter.velocity() * period;
-                geometry::distance_to_segment(points[j], anchors[k] - step, anchors[k])
+                geometry::distance_to_segment(points[j], anchors[k] - steps[k], anchors[k])
             } else {
-                (points[j] - anchors[k]).norm()
+                to_anchor.norm()
             };
-            (d <= bound(k)).then_some(d)
+            (d <= bounds[k]).then_some(d)
         };
         let matches = match config.association {
             Association::Optimal => optimal_assign(tracks.len(), points.len(), cost, bound),
