@@ -1,7 +1,16 @@
-//! One team's tracker: keeps identities of the robots by association from known start
-//! positions (paper section 3.2) and keeps the ball by gating detections on its predicted
-//! position, confirming a new ball over a few consecutive frames so that spurious
-//! detections never become the ball.
+//! One team's tracker (paper sections 3.2 and 3.3): robots keep their identities by
+//! association from known start positions, the ball is kept by its friction EKF.
+//!
+//! With [`Association::Greedy`] this is the paper's scheme exactly: greedy matching to
+//! the previous positions within the one-frame displacement bound, unmatched robots
+//! assumed stationary. The paper warns that it loses robots when detections are missed
+//! often; the default, [`Association::Gated`], goes further: each robot has a
+//! constant-velocity Kalman filter ([`crate::robot_filter`]), detections are matched to
+//! the last frame's stretch of its predicted path inside a gate that follows the filter's
+//! uncertainty, a match far out in the gate is held back until the next frame confirms
+//! it (a spurious detection standing in for a missed robot never kicks the velocity),
+//! and a robot unseen for a few frames is found again only on a consistent course
+//! ([`crate::confirmation`]).
 
 use crate::association::{greedy_assign, optimal_assign};
 use crate::ball_tracker::{BallTracker, BallTrackerConfig};
