@@ -234,3 +234,62 @@ impl WorldModel {
             .filter(move |r| r.id != except)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rolling_ball() -> BallEstimate {
+        BallEstimate {
+            position: Vec2::new(0.0, 0.0),
+            velocity: Vec2::new(600.0, 0.0),
+            lambda: 0.98,
+            time_step: 1.0 / 30.0,
+            covariance: [[0.0; 5]; 5],
+        }
+    }
+
+    #[test]
+    fn time_to_travel_inverts_the_prediction() {
+        let ball = rolling_ball();
+        for seconds in [0.1, 0.5, 1.0, 2.0] {
+            let distance = ball.predict(seconds).x;
+            let t = ball
+                .time_to_travel(distance)
+                .expect("reached before it stops");
+            assert!((t - seconds).abs() < 1e-9, "{t} vs {seconds}");
+        }
+        // It stops short of its stopping point's distance and never beyond.
+        let stop = ball.stopping_point().x;
+        assert!(ball.predict(100.0).x <= stop && ball.predict(100.0).x > stop - 1e-3);
+        assert_eq!(ball.time_to_travel(stop + 1.0), None);
+    }
+
+    #[test]
+    fn time_to_line_and_to_point_follow_the_path() {
+        let ball = rolling_ball();
+        let (t, at) = ball
+            .time_to_line(Vec2::new(300.0, -100.0), Vec2::new(300.0, 100.0))
+            .expect("the ball crosses x = 300");
+        assert!((at - Vec2::new(300.0, 0.0)).norm() < 1e-9);
+        assert!((ball.predict(t).x - 300.0).abs() < 1e-6);
+        // Behind the ball, beside its path or past where it stops: never.
+        assert!(ball
+            .time_to_line(Vec2::new(-300.0, -100.0), Vec2::new(-300.0, 100.0))
+            .is_none());
+        assert!(ball
+            .time_to_line(Vec2::new(300.0, 50.0), Vec2::new(300.0, 100.0))
+            .is_none());
+        assert!(ball.time_to_point(Vec2::new(300.0, 15.0), 20.0).is_some());
+        assert!(ball.time_to_point(Vec2::new(300.0, 40.0), 20.0).is_none());
+        assert!(ball.time_to_point(Vec2::new(5000.0, 0.0), 20.0).is_none());
+    }
+
+    #[test]
+    fn lambda_for_deceleration_matches_one_step() {
+        let dt = 1.0 / 30.0;
+        let lambda = lambda_for_deceleration(700.0, 350.0, dt);
+        assert!((700.0 * lambda - (700.0 - 350.0 * dt)).abs() < 1e-9);
+        assert_eq!(lambda_for_deceleration(0.0, 350.0, dt), 1.0);
+    }
+}
