@@ -1,7 +1,7 @@
 //! The `robosoccer` command: argument parsing and wiring only; the work is in the
 //! library crates.
 
-use clap::builder::PossibleValuesParser;
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use field::FieldProfile;
@@ -43,8 +43,8 @@ struct TrackArgs {
     #[arg(long, value_name = "SECONDS", default_value_t = 0.5, value_parser = parse_horizon)]
     predict: f64,
     /// How detections are matched to robots.
-    #[arg(long, default_value = "gated", value_parser = PossibleValuesParser::new(Association::NAMES))]
-    assoc: String,
+    #[arg(long, default_value = "gated", value_parser = PossibleValuesParser::new(Association::NAMES).try_map(|s| s.parse::<Association>()))]
+    assoc: Association,
     /// Field profile (the frame rate and the robots' top speed).
     #[arg(long, default_value = "robocup97", value_parser = PossibleValuesParser::new(FieldProfile::NAMES))]
     field: String,
@@ -105,8 +105,8 @@ struct MatchArgs {
     #[arg(long)]
     realtime: bool,
     /// How the trackers match detections to robots.
-    #[arg(long, default_value = "gated", value_parser = PossibleValuesParser::new(Association::NAMES))]
-    assoc: String,
+    #[arg(long, default_value = "gated", value_parser = PossibleValuesParser::new(Association::NAMES).try_map(|s| s.parse::<Association>()))]
+    assoc: Association,
     /// Write every frame's detections to FILE, one JSON object per line (for
     /// `robosoccer track`; `detections` perception).
     #[arg(long, value_name = "FILE")]
@@ -261,13 +261,7 @@ fn play_match(args: MatchArgs) -> ExitCode {
         field,
         perception: args.perception.into(),
         realtime: args.realtime,
-        association: match args.assoc.parse() {
-            Ok(a) => a,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(2);
-            }
-        },
+        association: args.assoc,
         ..args.game.config()
     };
     if args.detections_out.is_some() && config.perception != Perception::Detections {
@@ -340,15 +334,8 @@ fn run_track(args: TrackArgs) -> ExitCode {
         Ok(f) => f.profile(),
         Err(code) => return code,
     };
-    let association = match args.assoc.parse() {
-        Ok(a) => a,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
     let config = TrackerConfig {
-        association,
+        association: args.assoc,
         ..TrackerConfig::for_profile(&profile)
     };
     let name = args.input.display().to_string();
