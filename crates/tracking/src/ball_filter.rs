@@ -63,7 +63,7 @@ impl Default for BallNoise {
             friction: 0.003,
             initial_friction: 0.99,
             initial_friction_sigma: 0.01,
-            after_hit_velocity: 40.0,
+            after_hit_velocity: 20.0,
             after_hit_steps: 4,
         }
     }
@@ -232,6 +232,20 @@ impl BallFilter {
             self.noise,
         );
         self.covariance[(4, 4)] = lambda_var;
+        self.sliding_steps = self.noise.after_hit_steps;
+    }
+
+    /// A bounce off a wall at `limit` on `axis` (0 for x, 1 for y) that the ball has
+    /// crossed: position mirrored back, that velocity component reversed and scaled by
+    /// the wall's `restitution`, with `sigma` (mm/s) of doubt added on it.
+    pub fn reflect(&mut self, axis: usize, limit: f64, restitution: f64, sigma: f64) {
+        self.state[axis] = 2.0 * limit - self.state[axis];
+        self.state[2 + axis] *= -restitution;
+        let mut j = Matrix5::identity();
+        j[(axis, axis)] = -1.0;
+        j[(2 + axis, 2 + axis)] = -restitution;
+        self.covariance = j * self.covariance * j.transpose();
+        self.covariance[(2 + axis, 2 + axis)] += sigma * sigma;
         self.sliding_steps = self.noise.after_hit_steps;
     }
 

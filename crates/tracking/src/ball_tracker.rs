@@ -1,10 +1,12 @@
 //! Keeping the ball: the friction EKF fed with the one detection that fits its
 //! prediction, and a search that finds a new ball, or the ball on a new course after a
-//! bounce or a hit, among the spurious ones.
+//! hit, among the spurious ones. Wall bounces are no surprise: the walls are known, so a
+//! prediction that crosses one is reflected off it (beyond the paper, whose filter had to
+//! recover from every bounce).
 
 use crate::ball_filter::{BallFilter, BallNoise};
 use crate::confirmation::{Candidate, Confirmation};
-use field::Vec2;
+use field::{Boundary, Field, Profile, Vec2};
 use serde::{Deserialize, Serialize};
 
 /// Tuning of the ball tracker.
@@ -82,6 +84,10 @@ pub struct BallTracker {
     config: BallTrackerConfig,
     /// The camera's frame period: the EKF's time step, s.
     dt: f64,
+    /// The walls the ball bounces off, if the field has them, and how it bounces.
+    field: Field,
+    ball_radius: f64,
+    wall_restitution: f64,
     filter: Option<BallFilter>,
     /// Time of the filter's state.
     t: f64,
@@ -92,10 +98,13 @@ pub struct BallTracker {
 }
 
 impl BallTracker {
-    pub fn new(config: BallTrackerConfig, frame_period: f64) -> BallTracker {
+    pub fn new(config: BallTrackerConfig, profile: &Profile) -> BallTracker {
         BallTracker {
             config,
-            dt: frame_period,
+            dt: profile.frame_period(),
+            field: profile.field,
+            ball_radius: profile.ball.radius(),
+            wall_restitution: profile.ball.wall_restitution,
             filter: None,
             t: 0.0,
             missed: 0,
@@ -158,6 +167,7 @@ impl BallTracker {
         let steps = ((t - self.t) / self.dt).round().max(0.0) as u32;
         for _ in 0..steps {
             filter.propagate();
+            bounce_off_walls(filter, &self.field, self.ball_radius, self.wall_restitution);
         }
         self.t = t;
         let nearest = sightings
@@ -233,4 +243,23 @@ impl BallTracker {
 fn chain_velocity_sigma(c: &Candidate, dt: f64, measurement: f64) -> f64 {
     let span = (c.t - c.first_t).max(dt);
     std::f64::consts::SQRT_2 * measurement / span
+}
+
+/// Reflects the filter's ball off any wall its propagated position has crossed.
+fn bounce_off_walls(filter: &mut BallFilter, field: &Field, radius: f64, restitution: f64) {
+    let Boundary::Walls { .. } = field.boundary else {
+        return;
+    };
+    let p = filter.position();
+    let v = filter.velocity();
+    let (hx, hy) = (field.half_length() - radius, field.half_width() - radius);
+    // Doubt about the bounce: the restitution is not exact, nor is the moment of impact.
+    let sigma = |speed: f64| 0.15 * speed.abs() + 20.0;
+    if p.y.abs() > hy {
+        filter.reflect(1, hy * p.y.signum(), restitution, sigma(v.y));
+    }
+    // The end walls, but not the goal mouths.
+    if p.x.abs() > hx && p.y.abs() > field.goal_width / 2.0 {
+        filter.reflect(0, hx * p.x.signum(), restitution, sigma(v.x));
+    }
 }

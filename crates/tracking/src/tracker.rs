@@ -194,7 +194,7 @@ impl Tracker {
             config,
             frame_period: profile.frame_period(),
             robots: Vec::new(),
-            ball: BallTracker::new(config.ball, profile.frame_period()),
+            ball: BallTracker::new(config.ball, profile),
             t: 0.0,
             scratch: Scratch::default(),
             all_headings: false,

@@ -35,7 +35,7 @@ fn roll(seed: u64, frames: usize) -> Roll {
         ..DetectionNoise::default()
     };
     let config = BallTrackerConfig::default();
-    let mut tracker = BallTracker::new(config, profile.frame_period());
+    let mut tracker = BallTracker::new(config, &profile);
     let mut roll = Roll {
         estimates: Vec::new(),
         truth: Vec::new(),
@@ -140,8 +140,8 @@ fn after_a_wall_bounce_the_prediction_recovers() {
     }
     assert!(medians.iter().all(|(_, _, n)| *n >= 20));
     // Five frames after the bounce the prediction is within a few mm of 20, and under 20
-    // mm by the seventh (the issue asks for the fifth: see the closing note). The
+    // mm from the sixth on (the issue asks for the fifth: see the closing note). The
     // simulated ball slides after every hit, which the paper's model does not know.
     assert!(medians[2].1 < 25.0, "{:?}", medians[2]);
-    assert!(medians[4].1 < 20.0, "{:?}", medians[4]);
+    assert!(medians[3..].iter().all(|m| m.1 < 20.0), "{medians:?}");
 }
