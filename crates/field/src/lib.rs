@@ -10,9 +10,11 @@
 //!   geometry, the robot model, the markers and the match rules.
 //! - [`ids`]: team colours, robot ids and which end a team attacks.
 //! - [`state`]: a snapshot of the world (ball and robots), true or estimated.
+//! - [`camera`]: the overhead camera's calibration (field mm <-> pixels) and its frames.
 //! - [`command`]: what an agent asks of its robot.
 //! - [`detection`]: an unordered frame of detections, as a vision system reports it.
 
+pub mod camera;
 pub mod command;
 pub mod detection;
 pub mod geometry;
@@ -20,6 +22,7 @@ pub mod ids;
 pub mod profile;
 pub mod state;
 
+pub use camera::{rgb_to_yuv, Calibration, CameraFrame, Palette};
 pub use command::RobotCommand;
 pub use detection::{BallDetection, DetectionFrame, RobotDetection};
 pub use geometry::{normalize_angle, Pose, Vec2};

@@ -9,17 +9,20 @@
 //! - `robot`: the differential-drive model (two wheel speed controllers with bounded
 //!   acceleration, traction-limited forces, command hold and timeout).
 //! - `ball`: the golf ball's sliding-then-rolling deceleration.
+//! - [`camera`]: the overhead camera's renderer, frames as a real camera would give them.
 //! - [`referee`]: halves, goals, kick-offs, stuck and out-of-play balls, touches and passes.
 //! - [`perception`]: what a noisy vision system would report of a snapshot (the
 //!   `detections` perception mode).
 
 mod arena;
 mod ball;
+pub mod camera;
 pub mod perception;
 pub mod referee;
 mod robot;
 mod world;
 
+pub use camera::{CameraNoise, Renderer};
 pub use perception::DetectionNoise;
 pub use referee::{MatchEvent, MatchEventKind, Referee, TeamStats};
 pub use world::{SimConfig, SimError, Simulator, Touch};

@@ -1,0 +1,364 @@
+//! The overhead camera: renders RGB frames of the scene through a calibration, the way a
+//! real camera would see it (paper section 3.1: one camera over the field, colour
+//! markers), with seeded imperfections: uneven lighting, sensor noise, soft edges and
+//! about a hundred small spurious colour specks per frame, many in the marker colours.
+//!
+//! Speed comes from doing the expensive work once: every pixel's field coordinate and the
+//! static scene (field, lines, walls, goals, lighting) are computed when the renderer is
+//! built; a frame copies the background, paints the few pixels under each object and
+//! adds a slice of a precomputed noise texture.
+
+use field::{
+    geometry::unit, Boundary, Calibration, CameraFrame, Markers, Palette, Profile, RobotState,
+    TeamColor, Vec2, WorldState,
+};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal, Poisson};
+use serde::{Deserialize, Serialize};
+
+/// The imperfections of the simulated camera.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CameraNoise {
+    /// Brightness falls from 1 at the brightest spot to `1 - lighting_falloff` at the
+    /// darkest corner.
+    pub lighting_falloff: f64,
+    /// Standard deviation of the per-pixel sensor noise, in 8-bit levels.
+    pub sensor_sigma: f64,
+    /// Mean number of spurious colour specks per frame (Poisson).
+    pub specks_per_frame: f64,
+    /// Share of the specks painted in a marker colour (the rest in random colours).
+    pub marker_coloured_specks: f64,
+}
+
+impl Default for CameraNoise {
+    fn default() -> Self {
+        CameraNoise {
+            lighting_falloff: 0.18,
+            sensor_sigma: 4.0,
+            specks_per_frame: 100.0,
+            marker_coloured_specks: 0.6,
+        }
+    }
+}
+
+/// What the renderer drew of one object, for tests and for the truth files.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Drawn {
+    /// Image position of the object's centre (robots: the team circle's), pixels.
+    pub px: [f64; 2],
+    pub field_mm: [f64; 2],
+}
+
+pub struct Renderer {
+    calibration: Calibration,
+    palette: Palette,
+    markers: Markers,
+    ball_radius: f64,
+    noise: CameraNoise,
+    /// Field coordinate (mm) of every pixel's centre, row-major; NaN where none.
+    field_of_pixel: Vec<[f32; 2]>,
+    /// Brightness gain of every pixel.
+    gain: Vec<f32>,
+    /// The static scene, lit.
+    background: Vec<u8>,
+    /// Sensor noise, twice the frame's size, read from a random offset each frame.
+    noise_texture: Vec<i8>,
+    rng: ChaCha8Rng,
+    /// Paint orientation patches on both teams (self-play) or only on blue.
+    pub patches_on_both_teams: bool,
+}
+
+impl Renderer {
+    pub fn new(
+        profile: &Profile,
+        calibration: Calibration,
+        noise: CameraNoise,
+        seed: u64,
+    ) -> Renderer {
+        let (w, h) = (calibration.width as usize, calibration.height as usize);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut field_of_pixel = Vec::with_capacity(w * h);
+        for v in 0..h {
+            for u in 0..w {
+                let f = calibration
+                    .pixel_to_field(Vec2::new(u as f64 + 0.5, v as f64 + 0.5))
+                    .map(|p| [p.x as f32, p.y as f32])
+                    .unwrap_or([f32::NAN, f32::NAN]);
+                field_of_pixel.push(f);
+            }
+        }
+        // A soft, seeded lighting pattern: brightest at a random spot.
+        let bright = Vec2::new(
+            rng.random::<f64>() * w as f64,
+            rng.random::<f64>() * h as f64,
+        );
+        let far = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(w as f64, 0.0),
+            Vec2::new(0.0, h as f64),
+            Vec2::new(w as f64, h as f64),
+        ]
+        .iter()
+        .map(|c| (c - bright).norm())
+        .fold(1.0, f64::max);
+        let gain: Vec<f32> = (0..w * h)
+            .map(|i| {
+                let p = Vec2::new((i % w) as f64, (i / w) as f64);
+                let r = (p - bright).norm() / far;
+                (1.0 - noise.lighting_falloff * r * r) as f32
+            })
+            .collect();
+        let palette = Palette::default();
+        let mut background = vec![0u8; w * h * 3];
+        for i in 0..w * h {
+            let [x, y] = field_of_pixel[i];
+            let colour = scene_colour(profile, &palette, Vec2::new(x as f64, y as f64));
+            for c in 0..3 {
+                background[i * 3 + c] =
+                    (colour[c] as f32 * gain[i]).round().clamp(0.0, 255.0) as u8;
+            }
+        }
+        let normal = Normal::new(0.0, noise.sensor_sigma.max(0.0))
+            .unwrap_or_else(|_| Normal::new(0.0, 0.0).expect("zero is valid"));
+        let noise_texture = (0..w * h * 6)
+            .map(|_| normal.sample(&mut rng).round().clamp(-127.0, 127.0) as i8)
+            .collect();
+        Renderer {
+            calibration,
+            palette,
+            markers: profile.markers,
+            ball_radius: profile.ball.radius(),
+            noise,
+            field_of_pixel,
+            gain,
+            background,
+            noise_texture,
+            rng,
+            patches_on_both_teams: true,
+        }
+    }
+
+    pub fn calibration(&self) -> &Calibration {
+        &self.calibration
+    }
+
+    /// Renders `state`, and says where it drew the ball and each robot.
+    pub fn render(
+        &mut self,
+        state: &WorldState,
+    ) -> (CameraFrame, Option<Drawn>, Vec<(RobotState, Drawn)>) {
+        let (w, h) = (
+            self.calibration.width as usize,
+            self.calibration.height as usize,
+        );
+        let mut frame = CameraFrame::new(state.t, w as u32, h as u32);
+        frame.rgb.copy_from_slice(&self.background);
+        let mut drawn_robots = Vec::new();
+        for robot in &state.robots {
+            self.paint_robot(&mut frame, robot);
+            if let Some(px) = self.calibration.field_to_pixel(robot.pose.position) {
+                let p = robot.pose.position;
+                drawn_robots.push((
+                    *robot,
+                    Drawn {
+                        px: [px.x, px.y],
+                        field_mm: [p.x, p.y],
+                    },
+                ));
+            }
+        }
+        let ball = state.ball.position;
+        let ball_colour = self.palette.ball;
+        let r = self.ball_radius;
+        self.paint(&mut frame, ball, r, |p| (p - ball).norm() - r, ball_colour);
+        let drawn_ball = self
+            .calibration
+            .field_to_pixel(ball)
+            .filter(|p| p.x >= 0.0 && p.y >= 0.0 && p.x < w as f64 && p.y < h as f64)
+            .map(|px| Drawn {
+                px: [px.x, px.y],
+                field_mm: [ball.x, ball.y],
+            });
+        self.paint_specks(&mut frame);
+        self.add_sensor_noise(&mut frame);
+        (frame, drawn_ball, drawn_robots)
+    }
+
+    fn paint_robot(&self, frame: &mut CameraFrame, robot: &RobotState) {
+        let pose = robot.pose;
+        let (hx, hy) = (robot.frame.length() / 2.0, robot.frame.width() / 2.0);
+        let ahead = unit(pose.heading);
+        let left = Vec2::new(-ahead.y, ahead.x);
+        let c = pose.position;
+        // The dark top: a rectangle, signed distance in the robot's own frame.
+        let top = move |p: Vec2| {
+            let d = p - c;
+            let (x, y) = (d.dot(&ahead).abs() - hx, d.dot(&left).abs() - hy);
+            x.max(y)
+        };
+        self.paint(frame, c, hx.hypot(hy), top, self.palette.robot_top);
+        let team = match robot.id.team {
+            TeamColor::Blue => self.palette.blue,
+            TeamColor::Yellow => self.palette.yellow,
+        };
+        let tr = self.markers.team_circle_diameter / 2.0;
+        self.paint(frame, c, tr, move |p| (p - c).norm() - tr, team);
+        if self.patches_on_both_teams || robot.id.team == TeamColor::Blue {
+            let patch = c + ahead * self.markers.patch_offset;
+            let pr = self.markers.patch_diameter / 2.0;
+            self.paint(
+                frame,
+                patch,
+                pr,
+                move |p| (p - patch).norm() - pr,
+                self.palette.pink,
+            );
+        }
+    }
+
+    /// Paints the shape whose signed distance (mm, negative inside) is `distance`, within
+    /// `radius` of `centre`, blending over a pixel's width at the edge.
+    fn paint(
+        &self,
+        frame: &mut CameraFrame,
+        centre: Vec2,
+        radius: f64,
+        distance: impl Fn(Vec2) -> f64,
+        colour: [u8; 3],
+    ) {
+        let (w, h) = (frame.width as i64, frame.height as i64);
+        let cal = &self.calibration;
+        let scale = cal.scale_at(centre).max(1e-6);
+        let Some(c) = cal.field_to_pixel(centre) else {
+            return;
+        };
+        let reach = (radius * scale * 1.2 + 2.0).ceil() as i64;
+        let (u0, u1) = ((c.x as i64 - reach).max(0), (c.x as i64 + reach).min(w - 1));
+        let (v0, v1) = ((c.y as i64 - reach).max(0), (c.y as i64 + reach).min(h - 1));
+        for v in v0..=v1 {
+            for u in u0..=u1 {
+                let i = (v * w + u) as usize;
+                let [x, y] = self.field_of_pixel[i];
+                if x.is_nan() {
+                    continue;
+                }
+                let d_px = distance(Vec2::new(x as f64, y as f64)) * scale;
+                let cover = (0.5 - d_px).clamp(0.0, 1.0) as f32;
+                if cover <= 0.0 {
+                    continue;
+                }
+                let g = self.gain[i];
+                for k in 0..3 {
+                    let old = frame.rgb[i * 3 + k] as f32;
+                    let new = colour[k] as f32 * g;
+                    frame.rgb[i * 3 + k] =
+                        (old + (new - old) * cover).round().clamp(0.0, 255.0) as u8;
+                }
+            }
+        }
+    }
+
+    fn paint_specks(&mut self, frame: &mut CameraFrame) {
+        let (w, h) = (frame.width as usize, frame.height as usize);
+        let count = Poisson::new(self.noise.specks_per_frame.max(1e-9))
+            .map(|p| p.sample(&mut self.rng) as usize)
+            .unwrap_or(0);
+        let markers = [
+            self.palette.ball,
+            self.palette.blue,
+            self.palette.yellow,
+            self.palette.pink,
+        ];
+        for _ in 0..count {
+            let colour = if self.rng.random::<f64>() < self.noise.marker_coloured_specks {
+                markers[self.rng.random_range(0..markers.len())]
+            } else {
+                [self.rng.random(), self.rng.random(), self.rng.random()]
+            };
+            // One to six pixels: far smaller than any marker.
+            let (sw, sh) = (
+                self.rng.random_range(1..=3usize),
+                self.rng.random_range(1..=2usize),
+            );
+            let (u0, v0) = (self.rng.random_range(0..w), self.rng.random_range(0..h));
+            for v in v0..(v0 + sh).min(h) {
+                for u in u0..(u0 + sw).min(w) {
+                    let i = v * w + u;
+                    for k in 0..3 {
+                        frame.rgb[i * 3 + k] =
+                            (colour[k] as f32 * self.gain[i]).round().clamp(0.0, 255.0) as u8;
+                    }
+                }
+            }
+        }
+    }
+
+    fn add_sensor_noise(&mut self, frame: &mut CameraFrame) {
+        let n = frame.rgb.len();
+        let offset = self.rng.random_range(0..=(self.noise_texture.len() - n));
+        for (px, noise) in frame
+            .rgb
+            .iter_mut()
+            .zip(&self.noise_texture[offset..offset + n])
+        {
+            *px = px.saturating_add_signed(*noise);
+        }
+    }
+
+    /// A fresh generator state, for a renderer that must replay.
+    pub fn reseed(&mut self, seed: u64) {
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+    }
+}
+
+/// The colour of the static scene at field point `p`: field, lines, walls, goals.
+fn scene_colour(profile: &Profile, palette: &Palette, p: Vec2) -> [u8; 3] {
+    let f = &profile.field;
+    if !p.x.is_finite() || !p.y.is_finite() {
+        return palette.surround;
+    }
+    let (hl, hw) = (f.half_length(), f.half_width());
+    let lw = f.line_width / 2.0;
+    let in_goal =
+        p.x.abs() > hl && p.x.abs() <= hl + f.goal_depth && p.y.abs() < f.goal_width / 2.0;
+    if in_goal {
+        // The goal's floor, and its frame.
+        return if p.x.abs() > hl + f.goal_depth - 20.0 || p.y.abs() > f.goal_width / 2.0 - 20.0 {
+            palette.walls
+        } else {
+            palette.field
+        };
+    }
+    let encl = f.enclosure_half_extents();
+    let wall = 30.0;
+    if p.x.abs() > encl.x + wall || p.y.abs() > encl.y + wall {
+        return palette.surround;
+    }
+    if p.x.abs() > encl.x || p.y.abs() > encl.y {
+        return palette.walls;
+    }
+    if let Boundary::Walls { corner } = f.boundary {
+        // The corner pieces.
+        if p.x.abs() + p.y.abs() > hl + hw - corner {
+            return palette.walls;
+        }
+    }
+    let on_line = (p.x.abs() - hl).abs() < lw && p.y.abs() <= hw
+        || (p.y.abs() - hw).abs() < lw && p.x.abs() <= hl
+        || p.x.abs() < lw && p.y.abs() <= hw
+        || (p.norm() - f.center_circle_radius).abs() < lw
+        || {
+            // The goal areas.
+            let (d, gw) = (f.goal_area_depth, f.goal_area_width / 2.0);
+            let ax = hl - p.x.abs();
+            ((ax - d).abs() < lw && p.y.abs() <= gw)
+                || ((p.y.abs() - gw).abs() < lw && (0.0..=d).contains(&ax))
+        };
+    if on_line {
+        palette.lines
+    } else {
+        palette.field
+    }
+}
