@@ -250,11 +250,9 @@ impl Renderer {
                     continue;
                 }
                 let g = self.gain[i];
-                for k in 0..3 {
-                    let old = frame.rgb[i * 3 + k] as f32;
-                    let new = colour[k] as f32 * g;
-                    frame.rgb[i * 3 + k] =
-                        (old + (new - old) * cover).round().clamp(0.0, 255.0) as u8;
+                for (px, c) in frame.rgb[i * 3..i * 3 + 3].iter_mut().zip(colour) {
+                    let (old, new) = (*px as f32, c as f32 * g);
+                    *px = (old + (new - old) * cover).round().clamp(0.0, 255.0) as u8;
                 }
             }
         }
@@ -286,9 +284,9 @@ impl Renderer {
             for v in v0..(v0 + sh).min(h) {
                 for u in u0..(u0 + sw).min(w) {
                     let i = v * w + u;
-                    for k in 0..3 {
-                        frame.rgb[i * 3 + k] =
-                            (colour[k] as f32 * self.gain[i]).round().clamp(0.0, 255.0) as u8;
+                    let g = self.gain[i];
+                    for (px, c) in frame.rgb[i * 3..i * 3 + 3].iter_mut().zip(colour) {
+                        *px = (c as f32 * g).round().clamp(0.0, 255.0) as u8;
                     }
                 }
             }
