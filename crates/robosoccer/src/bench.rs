@@ -91,3 +91,69 @@ pub fn association(
     }
     Ok(results)
 }
+
+/// The cost of vision on one 640x480 frame with 11 objects and ~100 specks.
+#[derive(Debug, Clone, Serialize)]
+pub struct VisionBench {
+    pub frames: usize,
+    /// Mean time of the whole pipeline (classify, segment, assemble), ms per frame.
+    pub vision_ms: f64,
+    /// Mean time to read every byte of a frame once, the floor, ms per frame.
+    pub read_once_ms: f64,
+    /// Mean time to render a frame, ms.
+    pub render_ms: f64,
+}
+
+/// Renders `frames` random scenes and times vision over them `rounds` times.
+pub fn vision(frames: usize, rounds: usize, seed: u64) -> VisionBench {
+    use rand::SeedableRng;
+    let profile = field::FieldProfile::Robocup97.profile();
+    let config = vision::VisionConfig::default();
+    let mut renderer =
+        sim::Renderer::new(&profile, config.camera, sim::CameraNoise::default(), seed);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let started = Instant::now();
+    let images: Vec<field::CameraFrame> = (0..frames)
+        .map(|k| {
+            renderer
+                .render(&sim::scenes::random_scene(
+                    &profile,
+                    &mut rng,
+                    k as f64 / 30.0,
+                ))
+                .0
+        })
+        .collect();
+    let render_ms = started.elapsed().as_secs_f64() * 1000.0 / frames as f64;
+    let mut pipeline = vision::Vision::new(config);
+    let mut found = 0usize;
+    let started = Instant::now();
+    for _ in 0..rounds {
+        for image in &images {
+            found += pipeline.process(image).map(|s| s.robots.len()).unwrap_or(0);
+        }
+    }
+    let vision_ms = started.elapsed().as_secs_f64() * 1000.0 / (frames * rounds) as f64;
+    let started = Instant::now();
+    let mut sum = 0u64;
+    for _ in 0..rounds {
+        for image in &images {
+            // Eight bytes at a time: the fastest honest way to touch every byte.
+            let words = image.rgb.chunks_exact(8).fold(0u64, |acc, w| {
+                acc.wrapping_add(u64::from_le_bytes([
+                    w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7],
+                ]))
+            });
+            sum = sum.wrapping_add(words);
+        }
+    }
+    let read_once_ms = started.elapsed().as_secs_f64() * 1000.0 / (frames * rounds) as f64;
+    // Keep the work from being optimised away.
+    std::hint::black_box((found, sum));
+    VisionBench {
+        frames,
+        vision_ms,
+        read_once_ms,
+        render_ms,
+    }
+}

@@ -19,6 +19,9 @@ pub enum Perception {
     Truth,
     /// A noisy vision system's detections, through each team's tracker.
     Detections,
+    /// Every frame rendered by the simulated camera and passed through colour vision,
+    /// then through each team's tracker.
+    Camera,
 }
 
 impl Perception {
@@ -26,6 +29,7 @@ impl Perception {
         match self {
             Perception::Truth => "truth",
             Perception::Detections => "detections",
+            Perception::Camera => "camera",
         }
     }
 }
@@ -72,6 +76,8 @@ pub enum MatchError {
     UnknownTeam(#[from] UnknownTeam),
     #[error("duration must be a positive number of seconds, not {0}")]
     BadDuration(f64),
+    #[error("camera perception sees the robocup97 field only (one 640x480 camera), not {0}")]
+    CameraField(FieldProfile),
 }
 
 /// A match in progress.
@@ -92,6 +98,8 @@ pub struct Match {
     audits: [IdentityAudit; 2],
     /// The last frame's detections (`detections` perception).
     last_detections: Option<DetectionFrame>,
+    /// The camera and vision of `camera` perception.
+    camera: Option<(sim::Renderer, vision::Vision)>,
 }
 
 impl Match {
@@ -100,6 +108,9 @@ impl Match {
         let duration = config.duration.unwrap_or(profile.rules.match_duration());
         if !(duration.is_finite() && duration > 0.0) {
             return Err(MatchError::BadDuration(duration));
+        }
+        if config.perception == Perception::Camera && config.field != FieldProfile::Robocup97 {
+            return Err(MatchError::CameraField(config.field));
         }
         let teams = [team_by_name(&config.home)?, team_by_name(&config.away)?];
         let frames = [teams[0].frames(&profile), teams[1].frames(&profile)];
@@ -141,7 +152,18 @@ impl Match {
             refused_commands: 0,
             audits: Default::default(),
             last_detections: None,
+            camera: None,
         };
+        if game.config.perception == Perception::Camera {
+            let vision_config = vision::VisionConfig::default();
+            let renderer = sim::Renderer::new(
+                &game.profile,
+                vision_config.camera,
+                sim::CameraNoise::default(),
+                game.config.seed ^ 0xca3e_7a,
+            );
+            game.camera = Some((renderer, vision::Vision::new(vision_config)));
+        }
         let events = game.referee.start(&mut game.sim);
         game.events.extend(events);
         Ok(game)
@@ -198,13 +220,26 @@ impl Match {
             Perception::Truth => TeamColor::BOTH.map(|c| {
                 WorldModel::from_truth(&state, &self.profile, c, self.referee.attack_sign(c))
             }),
-            Perception::Detections => {
-                let frame = perception::detect(
-                    &state,
-                    &self.profile.field,
-                    &self.config.noise,
-                    &mut self.perception_rng,
-                );
+            Perception::Detections | Perception::Camera => {
+                let frame = match &mut self.camera {
+                    Some((renderer, vision)) => {
+                        let (image, _, _) = renderer.render(&state);
+                        // The renderer makes frames of the configured size.
+                        vision
+                            .process(&image)
+                            .map(|seen| seen.detection_frame(state.t))
+                            .unwrap_or_else(|_| DetectionFrame {
+                                t: state.t,
+                                ..Default::default()
+                            })
+                    }
+                    None => perception::detect(
+                        &state,
+                        &self.profile.field,
+                        &self.config.noise,
+                        &mut self.perception_rng,
+                    ),
+                };
                 let signs = TeamColor::BOTH.map(|c| self.referee.attack_sign(c));
                 let [blue, yellow] = &mut self.trackers;
                 let models = [

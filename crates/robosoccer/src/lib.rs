@@ -8,9 +8,12 @@
 //!   brains per team, frame by frame; and its report.
 //! - [`report`]: the match report as JSON and as a human summary.
 //! - [`track`]: tracking a recorded stream of detection frames (`robosoccer track`).
+//! - [`camera_io`]: rendering test frames, detecting objects in images, overlays
+//!   (`robosoccer vision`).
 //! - [`bench`]: whole-pipeline speed figures (`robosoccer bench`).
 
 pub mod bench;
+pub mod camera_io;
 pub mod game;
 pub mod report;
 pub mod track;

@@ -6,7 +6,7 @@ use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use field::FieldProfile;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use robosoccer::{bench, track, Match, MatchConfig, Perception};
+use robosoccer::{bench, camera_io, track, Match, MatchConfig, Perception};
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::PathBuf;
@@ -33,6 +33,40 @@ enum Command {
     Bench(BenchArgs),
     /// Track a recorded stream of detection frames (JSON lines) and print the tracks.
     Track(TrackArgs),
+    /// The overhead camera and the colour vision pipeline.
+    #[command(subcommand)]
+    Vision(VisionCommand),
+}
+
+#[derive(Subcommand)]
+enum VisionCommand {
+    /// Render random scenes as PNG frames, each with its truth (JSON), and the matching
+    /// vision configuration (calibration.toml).
+    Render {
+        #[arg(long, default_value_t = 1, value_parser = parse_seed)]
+        seed: u64,
+        /// How many frames.
+        #[arg(long, default_value_t = 10)]
+        count: usize,
+        /// Directory to write to (created if needed).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Detect the robots and the ball in images.
+    Detect {
+        /// Images (PNG) of the configured camera's size.
+        #[arg(required = true)]
+        images: Vec<PathBuf>,
+        /// Vision configuration (TOML); any section alone, the rest defaults.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Print one JSON object per image instead of a summary line.
+        #[arg(long)]
+        json: bool,
+        /// Draw what was found over the image, into this PNG (OUT-N.png for several).
+        #[arg(long, value_name = "OUT.png")]
+        overlay: Option<PathBuf>,
+    },
 }
 
 #[derive(Args)]
@@ -60,6 +94,7 @@ struct TrackArgs {
 enum PerceptionArg {
     Truth,
     Detections,
+    Camera,
 }
 
 impl From<PerceptionArg> for Perception {
@@ -67,6 +102,7 @@ impl From<PerceptionArg> for Perception {
         match p {
             PerceptionArg::Truth => Perception::Truth,
             PerceptionArg::Detections => Perception::Detections,
+            PerceptionArg::Camera => Perception::Camera,
         }
     }
 }
@@ -121,6 +157,9 @@ struct BenchArgs {
     /// 5, 20 and 40 % missed detections.
     #[arg(long)]
     association: bool,
+    /// Instead of matches: the cost of vision (and of rendering) per camera frame.
+    #[arg(long, conflicts_with = "association")]
+    vision: bool,
     /// Print one JSON object per mode.
     #[arg(long)]
     json: bool,
@@ -242,6 +281,15 @@ fn main() -> ExitCode {
         Command::Match(args) => play_match(args),
         Command::Bench(args) => run_bench(args),
         Command::Track(args) => run_track(args),
+        Command::Vision(VisionCommand::Render { seed, count, out }) => {
+            vision_render(seed, count, &out)
+        }
+        Command::Vision(VisionCommand::Detect {
+            images,
+            config,
+            json,
+            overlay,
+        }) => vision_detect(&images, config.as_deref(), json, overlay.as_deref()),
     }
 }
 
@@ -264,8 +312,8 @@ fn play_match(args: MatchArgs) -> ExitCode {
         association: args.assoc,
         ..args.game.config()
     };
-    if args.detections_out.is_some() && config.perception != Perception::Detections {
-        eprintln!("error: --detections-out needs --perception detections");
+    if args.detections_out.is_some() && config.perception == Perception::Truth {
+        eprintln!("error: --detections-out needs --perception detections or camera");
         return ExitCode::from(2);
     }
     let mut detections_out = match &args.detections_out {
@@ -381,8 +429,101 @@ fn run_track(args: TrackArgs) -> ExitCode {
     }
 }
 
+fn vision_render(seed: u64, count: usize, out: &std::path::Path) -> ExitCode {
+    match camera_io::render(seed, count, out) {
+        Ok(files) => {
+            println!("wrote {} files to {}", files.len(), out.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn vision_detect(
+    images: &[PathBuf],
+    config: Option<&std::path::Path>,
+    json: bool,
+    overlay: Option<&std::path::Path>,
+) -> ExitCode {
+    let config = match config {
+        Some(path) => match vision::VisionConfig::load(path) {
+            Ok(c) => c,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        },
+        None => vision::VisionConfig::default(),
+    };
+    let mut vision = vision::Vision::new(config);
+    let mut failed = 0;
+    for (n, image) in images.iter().enumerate() {
+        match camera_io::detect(&mut vision, image) {
+            Ok((frame, detected)) => {
+                if json {
+                    println!("{}", serde_json::to_string(&detected).unwrap_or_default());
+                } else {
+                    println!(
+                        "{}: {} ball(s), {} robot(s), {} region(s) rejected, {:.3} ms",
+                        detected.image,
+                        detected.sightings.balls.len(),
+                        detected.sightings.robots.len(),
+                        detected.sightings.rejected_regions,
+                        detected.time_ms
+                    );
+                }
+                if let Some(out) = overlay {
+                    let path = if images.len() == 1 {
+                        out.to_path_buf()
+                    } else {
+                        let stem = out
+                            .file_stem()
+                            .map(|s| s.to_string_lossy().into_owned())
+                            .unwrap_or_default();
+                        out.with_file_name(format!("{stem}-{n}.png"))
+                    };
+                    if let Err(e) = camera_io::write_frame(
+                        &path,
+                        &camera_io::overlay(&frame, &detected.sightings),
+                    ) {
+                        eprintln!("error: {e}");
+                        failed += 1;
+                    }
+                }
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                failed += 1;
+            }
+        }
+    }
+    if failed > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
 fn run_bench(args: BenchArgs) -> ExitCode {
     let config = args.game.config();
+    if args.vision {
+        let r = bench::vision(100, 10, config.seed);
+        if args.json {
+            println!("{}", serde_json::to_string(&r).unwrap_or_default());
+        } else {
+            println!(
+                "vision: {:.3} ms per 640x480 frame ({:.0} frames/s); reading the frame once: {:.3} ms; rendering: {:.3} ms",
+                r.vision_ms,
+                1000.0 / r.vision_ms,
+                r.read_once_ms,
+                r.render_ms
+            );
+        }
+        return ExitCode::SUCCESS;
+    }
     if args.association {
         let methods = [
             Association::Greedy,

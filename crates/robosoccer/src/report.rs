@@ -98,7 +98,7 @@ impl MatchReport {
                 home: *referee.stats(TeamColor::Blue),
                 away: *referee.stats(TeamColor::Yellow),
             },
-            tracking: (game.config().perception == crate::Perception::Detections).then(|| {
+            tracking: (game.config().perception != crate::Perception::Truth).then(|| {
                 let [home, away] = game.audits().clone();
                 Tracking {
                     association: game.config().association.name().to_string(),

@@ -11,6 +11,7 @@
 //! - `ball`: the golf ball's sliding-then-rolling deceleration.
 //! - [`camera`]: the overhead camera's renderer, frames as a real camera would give them.
 //! - [`referee`]: halves, goals, kick-offs, stuck and out-of-play balls, touches and passes.
+//! - [`scenes`]: random placements of robots and ball, for test frames.
 //! - [`perception`]: what a noisy vision system would report of a snapshot (the
 //!   `detections` perception mode).
 
@@ -20,6 +21,7 @@ pub mod camera;
 pub mod perception;
 pub mod referee;
 mod robot;
+pub mod scenes;
 mod world;
 
 pub use camera::{CameraNoise, Renderer};

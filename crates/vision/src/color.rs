@@ -1,6 +1,7 @@
 //! Colour classes: each a box in YUV space (BT.601, as ssl-vision thresholds), compiled
-//! into one lookup table indexed by the pixel's RGB (6 bits a channel), so that
-//! classifying a pixel is one memory read.
+//! into one lookup table indexed by the pixel's RGB (5 bits a channel: 32 KiB, which
+//! stays in the processor's first-level cache), so that classifying a pixel is one
+//! memory read.
 
 use field::rgb_to_yuv;
 use serde::{Deserialize, Serialize};
@@ -56,19 +57,20 @@ impl YuvBox {
     }
 }
 
-/// RGB (6 bits a channel) -> class code.
+/// RGB (5 bits a channel) -> class code.
 #[derive(Debug, Clone)]
 pub struct ColorTable {
-    codes: Vec<u8>,
+    codes: Box<[u8; TABLE]>,
 }
 
-const BITS: u32 = 6;
+const BITS: u32 = 5;
 const LEVELS: usize = 1 << BITS;
+const TABLE: usize = LEVELS * LEVELS * LEVELS;
 
 impl ColorTable {
     /// The table for `boxes`; where boxes overlap, the first listed wins.
     pub fn new(boxes: &[(ColorClass, YuvBox)]) -> ColorTable {
-        let mut codes = vec![0u8; LEVELS * LEVELS * LEVELS];
+        let mut codes = Box::new([0u8; TABLE]);
         let step = 256 / LEVELS;
         for r in 0..LEVELS {
             for g in 0..LEVELS {

@@ -120,7 +120,6 @@ struct ColorsPartial {
     pink: Option<YuvBox>,
 }
 
-
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 struct FileConfig {

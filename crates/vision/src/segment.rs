@@ -32,6 +32,7 @@ pub struct Segmenter {
     height: usize,
     runs: Vec<Run>,
     sums: Vec<(u64, u64, u64, [u32; 4])>,
+    codes: Vec<u8>,
 }
 
 impl Segmenter {
@@ -41,6 +42,7 @@ impl Segmenter {
             height,
             runs: Vec::new(),
             sums: Vec::new(),
+            codes: Vec::with_capacity(width),
         }
     }
 
@@ -61,15 +63,32 @@ impl Segmenter {
         for v in 0..h {
             let row_start = self.runs.len();
             let row = &rgb[v * w * 3..(v + 1) * w * 3];
+            // Classify the row once, then run-length encode the codes.
+            let mut codes = std::mem::take(&mut self.codes);
+            codes.clear();
+            codes.extend(row.chunks_exact(3).map(|p| table.code(p[0], p[1], p[2])));
             let mut u = 0;
             while u < w {
-                let code = table.code(row[u * 3], row[u * 3 + 1], row[u * 3 + 2]);
+                // Most of a row is no colour at all: skip it eight pixels at a time.
+                while let Some(word) = codes.get(u..u + 8) {
+                    let eight = u64::from_ne_bytes([
+                        word[0], word[1], word[2], word[3], word[4], word[5], word[6], word[7],
+                    ]);
+                    if eight != 0 {
+                        break;
+                    }
+                    u += 8;
+                }
+                if u >= w {
+                    break;
+                }
+                let code = codes[u];
                 if code == 0 {
                     u += 1;
                     continue;
                 }
                 let start = u;
-                while u < w && table.code(row[u * 3], row[u * 3 + 1], row[u * 3 + 2]) == code {
+                while u < w && codes[u] == code {
                     u += 1;
                 }
                 let index = self.runs.len() as u32;
@@ -81,6 +100,7 @@ impl Segmenter {
                     parent: index,
                 });
             }
+            self.codes = codes;
             // Merge with overlapping runs of the same colour in the row above.
             let (mut a, a_end) = (row_start_prev, row_start);
             for b in row_start..self.runs.len() {

@@ -2,60 +2,10 @@
 //! edges, ~100 spurious specks) go through vision; every ball and robot must be found,
 //! where it is, and nothing else.
 
-use field::{
-    BallState, Calibration, FieldProfile, Pose, RobotFrame, RobotId, RobotState, TeamColor, Vec2,
-    WorldState,
-};
-use rand::{RngExt, SeedableRng};
+use field::{Calibration, FieldProfile, Vec2};
+use rand::SeedableRng;
 use sim::{CameraNoise, Renderer};
 use vision::{Vision, VisionConfig};
-
-/// Ten robots and a ball at random, apart from each other, inside the walls.
-fn random_state(rng: &mut impl rand::Rng, t: f64) -> WorldState {
-    let f = FieldProfile::Robocup97.profile().field;
-    let mut placed: Vec<Vec2> = Vec::new();
-    let mut spot = |rng: &mut dyn FnMut() -> f64, clearance: f64| loop {
-        let p = Vec2::new(
-            (rng() - 0.5) * (f.length - 300.0),
-            (rng() - 0.5) * (f.width - 300.0),
-        );
-        if placed.iter().all(|q| (p - q).norm() > clearance) {
-            placed.push(p);
-            return p;
-        }
-    };
-    let mut draw = || rng.random::<f64>();
-    let robots = (0..10)
-        .map(|i| {
-            let team = if i < 5 {
-                TeamColor::Blue
-            } else {
-                TeamColor::Yellow
-            };
-            let p = spot(&mut draw, 200.0);
-            RobotState {
-                id: RobotId::new(team, (i % 5) as u8),
-                pose: Pose::new(p.x, p.y, (draw() - 0.5) * std::f64::consts::TAU),
-                velocity: Vec2::zeros(),
-                angular_velocity: 0.0,
-                frame: if i % 5 == 0 {
-                    RobotFrame::Elongated
-                } else {
-                    RobotFrame::Base
-                },
-            }
-        })
-        .collect();
-    let ball = spot(&mut draw, 140.0);
-    WorldState {
-        t,
-        ball: BallState {
-            position: ball,
-            velocity: Vec2::zeros(),
-        },
-        robots,
-    }
-}
 
 struct Figures {
     position_errors: Vec<f64>,
@@ -79,7 +29,7 @@ fn run(calibration: Calibration, frames: usize, seed: u64) -> Figures {
         false_detections: 0,
     };
     for k in 0..frames {
-        let state = random_state(&mut rng, k as f64 / 30.0);
+        let state = sim::scenes::random_scene(&profile, &mut rng, k as f64 / 30.0);
         let (frame, _, _) = renderer.render(&state);
         let seen = vision
             .process(&frame)
