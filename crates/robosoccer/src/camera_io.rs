@@ -215,3 +215,97 @@ pub fn overlay(frame: &CameraFrame, found: &Sightings) -> CameraFrame {
     }
     out
 }
+
+/// Suggests the colour boxes from rendered frames and their truth files: the pixels
+/// around each ball, each team circle and each patch, widened by `margin` levels.
+pub fn calibrate(pairs: &[(PathBuf, PathBuf)], margin: f64) -> Result<VisionConfig, ImageError> {
+    #[derive(serde::Deserialize)]
+    struct TruthIn {
+        ball: Option<TruthBallIn>,
+        robots: Vec<TruthRobotIn>,
+    }
+    #[derive(serde::Deserialize)]
+    struct TruthBallIn {
+        px: [f64; 2],
+    }
+    #[derive(serde::Deserialize)]
+    struct TruthRobotIn {
+        team: field::TeamColor,
+        field_mm: [f64; 2],
+        orientation_rad: f64,
+    }
+    let mut config = VisionConfig::default();
+    let cal = config.camera;
+    let markers = config.markers;
+    let mut boxes: [Option<vision::YuvBox>; 4] = [None; 4];
+    let widen = |old: Option<vision::YuvBox>, new: Option<vision::YuvBox>| match (old, new) {
+        (Some(a), Some(b)) => Some(vision::YuvBox {
+            yuv_min: [0, 1, 2].map(|i| a.yuv_min[i].min(b.yuv_min[i])),
+            yuv_max: [0, 1, 2].map(|i| a.yuv_max[i].max(b.yuv_max[i])),
+        }),
+        (a, b) => a.or(b),
+    };
+    for (image, truth) in pairs {
+        let frame = read_frame(image)?;
+        let text = std::fs::read_to_string(truth).map_err(|e| ImageError::Read {
+            path: truth.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        let truth_in: TruthIn = serde_json::from_str(&text).map_err(|e| ImageError::Read {
+            path: truth.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        let px = |p: field::Vec2| cal.field_to_pixel(p).map(|q| [q.x, q.y]);
+        // Sample the inner part of each marker: its edge blends with what is around it.
+        let inner = |diameter_mm: f64| 0.3 * diameter_mm * cal.scale_at(field::Vec2::zeros());
+        let ball_points: Vec<[f64; 2]> = truth_in.ball.iter().map(|b| b.px).collect();
+        let team_points = |team: field::TeamColor| -> Vec<[f64; 2]> {
+            truth_in
+                .robots
+                .iter()
+                .filter(|r| r.team == team)
+                .filter_map(|r| px(field::Vec2::new(r.field_mm[0], r.field_mm[1])))
+                .collect()
+        };
+        let patch_points: Vec<[f64; 2]> = truth_in
+            .robots
+            .iter()
+            .filter_map(|r| {
+                let c = field::Vec2::new(r.field_mm[0], r.field_mm[1]);
+                px(c + field::geometry::unit(r.orientation_rad) * markers.patch_offset)
+            })
+            .collect();
+        let ball_d = FieldProfile::Robocup97.profile().ball.diameter;
+        let found = [
+            vision::calibrate::suggest_box(&frame, &ball_points, inner(ball_d), margin),
+            vision::calibrate::suggest_box(
+                &frame,
+                &team_points(field::TeamColor::Blue),
+                inner(markers.team_circle_diameter),
+                margin,
+            ),
+            vision::calibrate::suggest_box(
+                &frame,
+                &team_points(field::TeamColor::Yellow),
+                inner(markers.team_circle_diameter),
+                margin,
+            ),
+            vision::calibrate::suggest_box(
+                &frame,
+                &patch_points,
+                inner(markers.patch_diameter),
+                margin,
+            ),
+        ];
+        for (slot, new) in boxes.iter_mut().zip(found) {
+            *slot = widen(*slot, new);
+        }
+    }
+    let [ball, blue, yellow, pink] = boxes;
+    let c = &mut config.colors;
+    c.ball = ball.unwrap_or(c.ball);
+    c.blue = blue.unwrap_or(c.blue);
+    c.yellow = yellow.unwrap_or(c.yellow);
+    c.pink = pink.unwrap_or(c.pink);
+    Ok(config)
+}

@@ -160,7 +160,7 @@ impl Match {
                 &game.profile,
                 vision_config.camera,
                 sim::CameraNoise::default(),
-                game.config.seed ^ 0xca3e_7a,
+                game.config.seed ^ 0x00ca_3e7a,
             );
             game.camera = Some((renderer, vision::Vision::new(vision_config)));
         }

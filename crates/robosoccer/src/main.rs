@@ -52,6 +52,15 @@ enum VisionCommand {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Suggest the colour boxes (TOML) from images and the truth files beside them
+    /// (`frame-0001.png` with `frame-0001.json`, as `vision render` writes them).
+    Calibrate {
+        #[arg(required = true)]
+        images: Vec<PathBuf>,
+        /// Levels added round the range of the sampled pixels.
+        #[arg(long, default_value_t = 12.0)]
+        margin: f64,
+    },
     /// Detect the robots and the ball in images.
     Detect {
         /// Images (PNG) of the configured camera's size.
@@ -283,6 +292,22 @@ fn main() -> ExitCode {
         Command::Track(args) => run_track(args),
         Command::Vision(VisionCommand::Render { seed, count, out }) => {
             vision_render(seed, count, &out)
+        }
+        Command::Vision(VisionCommand::Calibrate { images, margin }) => {
+            let pairs: Vec<(PathBuf, PathBuf)> = images
+                .iter()
+                .map(|i| (i.clone(), i.with_extension("json")))
+                .collect();
+            match camera_io::calibrate(&pairs, margin) {
+                Ok(config) => {
+                    print!("{}", config.to_toml());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
         }
         Command::Vision(VisionCommand::Detect {
             images,

@@ -153,8 +153,12 @@ impl Renderer {
             self.calibration.width as usize,
             self.calibration.height as usize,
         );
-        let mut frame = CameraFrame::new(state.t, w as u32, h as u32);
-        frame.rgb.copy_from_slice(&self.background);
+        let mut frame = CameraFrame {
+            t: state.t,
+            width: w as u32,
+            height: h as u32,
+            rgb: self.background.clone(),
+        };
         let mut drawn_robots = Vec::new();
         for robot in &state.robots {
             self.paint_robot(&mut frame, robot);
@@ -234,7 +238,9 @@ impl Renderer {
         let Some(c) = cal.field_to_pixel(centre) else {
             return;
         };
-        let reach = (radius * scale * 1.2 + 2.0).ceil() as i64;
+        // The shape lies within `radius` of its centre: that circle's pixel extent, with a
+        // pixel to spare for the soft edge and the lens.
+        let reach = (radius * scale * 1.05 + 1.5).ceil() as i64;
         let (u0, u1) = ((c.x as i64 - reach).max(0), (c.x as i64 + reach).min(w - 1));
         let (v0, v1) = ((c.y as i64 - reach).max(0), (c.y as i64 + reach).min(h - 1));
         for v in v0..=v1 {
@@ -252,7 +258,8 @@ impl Renderer {
                 let g = self.gain[i];
                 for (px, c) in frame.rgb[i * 3..i * 3 + 3].iter_mut().zip(colour) {
                     let (old, new) = (*px as f32, c as f32 * g);
-                    *px = (old + (new - old) * cover).round().clamp(0.0, 255.0) as u8;
+                    // (The float-to-int cast saturates at 0 and 255.)
+                    *px = (old + (new - old) * cover + 0.5) as u8;
                 }
             }
         }

@@ -91,6 +91,13 @@ impl ColorTable {
         ColorTable { codes }
     }
 
+    /// The class codes of a row of RGB pixels, into `codes` (one per pixel).
+    pub fn classify_row(&self, rgb: &[u8], codes: &mut [u8]) {
+        for (code, p) in codes.iter_mut().zip(rgb.chunks_exact(3)) {
+            *code = self.code(p[0], p[1], p[2]);
+        }
+    }
+
     /// The class code of one pixel (0: none).
     #[inline]
     pub fn code(&self, r: u8, g: u8, b: u8) -> u8 {

@@ -65,8 +65,8 @@ impl Segmenter {
             let row = &rgb[v * w * 3..(v + 1) * w * 3];
             // Classify the row once, then run-length encode the codes.
             let mut codes = std::mem::take(&mut self.codes);
-            codes.clear();
-            codes.extend(row.chunks_exact(3).map(|p| table.code(p[0], p[1], p[2])));
+            codes.resize(w, 0);
+            table.classify_row(row, &mut codes);
             let mut u = 0;
             while u < w {
                 // Most of a row is no colour at all: skip it eight pixels at a time.
