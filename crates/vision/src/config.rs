@@ -59,7 +59,7 @@ impl Default for Colors {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct Sizes {
     pub ball_area_px: [u32; 2],
     pub team_area_px: [u32; 2],
@@ -78,15 +78,20 @@ impl Default for Sizes {
     }
 }
 
-/// The `[camera]` section.
+/// The `[camera]` section; keys left out keep the default camera's values.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct CameraSection {
     pub width: u32,
     pub height: u32,
     pub homography: [f64; 9],
-    #[serde(default)]
     pub k1: f64,
+}
+
+impl Default for CameraSection {
+    fn default() -> Self {
+        Calibration::default().into()
+    }
 }
 
 impl From<CameraSection> for Calibration {
@@ -259,6 +264,19 @@ mod tests {
         assert_eq!(c.camera, Calibration::default());
         let again = VisionConfig::parse(&c.to_toml(), "t").unwrap();
         assert_eq!(again, c);
+    }
+
+    #[test]
+    fn a_key_alone_keeps_the_rest_of_its_section() {
+        let c = VisionConfig::parse(
+            "[camera]\nk1 = -0.02\n[sizes]\nball_area_px = [20, 100]\n",
+            "t",
+        )
+        .unwrap();
+        assert_eq!(c.camera.k1, -0.02);
+        assert_eq!(c.camera.homography, Calibration::default().homography);
+        assert_eq!(c.sizes.ball_area_px, [20, 100]);
+        assert_eq!(c.sizes.team_area_px, Sizes::default().team_area_px);
     }
 
     #[test]
