@@ -6,4 +6,4 @@
 
 pub mod reactive_control;
 
-pub use reactive_control::{go_to_point, ControlGains};
+pub use reactive_control::{go_to_point, within_limits, ControlGains, SkillError};

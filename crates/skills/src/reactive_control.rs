@@ -18,7 +18,7 @@
 //! In the dead zone (`pi/4 <= |theta| <= 3pi/4`) the robot turns in place, towards the
 //! nearer end. Go-to-point adds a slow-down near the target and an arrival tolerance.
 
-use field::{normalize_angle, Pose, RobotCommand, Vec2};
+use field::{normalize_angle, Pose, RobotCommand, RobotModel, Vec2};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_4, PI};
 
@@ -69,20 +69,53 @@ pub fn reactive_velocity(theta: f64, gains: &ControlGains) -> (f64, f64) {
     }
 }
 
+/// A request a skill cannot act on.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum SkillError {
+    #[error("the target is not a finite point")]
+    NotFinite,
+}
+
 /// Drives from `pose` to `target`, slowing down within the slow radius and stopping
-/// within the arrival tolerance.
-pub fn go_to_point(pose: &Pose, target: Vec2, gains: &ControlGains) -> RobotCommand {
+/// within the arrival tolerance. A target that is not a finite point is refused, so that
+/// it never reaches the wheels.
+pub fn go_to_point(
+    pose: &Pose,
+    target: Vec2,
+    gains: &ControlGains,
+) -> Result<RobotCommand, SkillError> {
+    if !(target.x.is_finite() && target.y.is_finite()) {
+        return Err(SkillError::NotFinite);
+    }
     let to_target = target - pose.position;
     let distance = to_target.norm();
     if !distance.is_finite() || distance <= gains.arrival_tolerance {
-        return RobotCommand::STOP;
+        return Ok(RobotCommand::STOP);
     }
     let theta = normalize_angle(to_target.y.atan2(to_target.x) - pose.heading);
     let (v, omega) = reactive_velocity(theta, gains);
     let scale = (distance / gains.slow_radius).min(1.0);
-    RobotCommand::Velocity {
+    Ok(RobotCommand::Velocity {
         v: v * scale.max(0.15),
         omega,
+    })
+}
+
+/// `command` brought within `model`'s limits: both wheels scaled down together (so the
+/// path's curvature is kept) until neither exceeds the top speed.
+pub fn within_limits(command: RobotCommand, model: &RobotModel) -> RobotCommand {
+    if !command.is_finite() {
+        return RobotCommand::STOP;
+    }
+    let (left, right) = command.wheel_speeds(model.wheel_base);
+    let fastest = left.abs().max(right.abs());
+    if fastest <= model.top_speed {
+        return RobotCommand::Wheels { left, right };
+    }
+    let k = model.top_speed / fastest;
+    RobotCommand::Wheels {
+        left: left * k,
+        right: right * k,
     }
 }
 
@@ -109,6 +142,42 @@ mod tests {
         assert!(w < 0.0);
         let (v, w) = reactive_velocity(-(PI - 0.1), &g);
         assert!(v < 0.0 && w > 0.0);
+    }
+
+    #[test]
+    fn a_target_that_is_not_a_point_is_refused() {
+        let g = ControlGains::default();
+        let pose = Pose::new(0.0, 0.0, 0.0);
+        for bad in [Vec2::new(f64::NAN, 0.0), Vec2::new(0.0, f64::INFINITY)] {
+            assert_eq!(go_to_point(&pose, bad, &g), Err(SkillError::NotFinite));
+        }
+        assert!(go_to_point(&pose, Vec2::new(500.0, 0.0), &g).is_ok());
+    }
+
+    #[test]
+    fn commands_are_brought_within_the_wheels_limits() {
+        let model = field::FieldProfile::Robocup97.profile().robot;
+        let c = within_limits(
+            RobotCommand::Velocity {
+                v: 900.0,
+                omega: 8.0,
+            },
+            &model,
+        );
+        let (l, r) = c.wheel_speeds(model.wheel_base);
+        assert!(l.abs() <= model.top_speed + 1e-9 && r.abs() <= model.top_speed + 1e-9);
+        // The curvature is kept.
+        assert!(((r - l) / model.wheel_base / ((l + r) / 2.0) - 8.0 / 900.0).abs() < 1e-9);
+        assert_eq!(
+            within_limits(
+                RobotCommand::Velocity {
+                    v: f64::NAN,
+                    omega: 0.0
+                },
+                &model
+            ),
+            RobotCommand::STOP
+        );
     }
 
     #[test]

@@ -5,7 +5,7 @@
 
 use crate::{Brain, Team};
 use field::{Profile, RobotCommand, RobotFrame, Vec2};
-use skills::{go_to_point, ControlGains};
+use skills::{go_to_point, within_limits, ControlGains};
 use tracking::WorldModel;
 
 pub struct Chaser;
@@ -13,6 +13,7 @@ pub struct Chaser;
 struct ChaserBrain {
     number: u8,
     gains: ControlGains,
+    model: field::RobotModel,
     ball_radius: f64,
 }
 
@@ -25,6 +26,7 @@ impl Team for Chaser {
         Box::new(ChaserBrain {
             number,
             gains: ControlGains::default(),
+            model: profile.robot,
             ball_radius: profile.ball.radius(),
         })
     }
@@ -48,7 +50,10 @@ impl Brain for ChaserBrain {
             world.opponent_goal(),
             self.ball_radius,
         );
+        // The target comes from a finite world model; if not, stand still.
         go_to_point(&pose, target, &self.gains)
+            .map(|c| within_limits(c, &self.model))
+            .unwrap_or(RobotCommand::STOP)
     }
 }
 
