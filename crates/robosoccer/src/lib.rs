@@ -7,6 +7,7 @@
 //! - [`game`]: one match: simulator, referee, perception, one tracker and one set of
 //!   brains per team, frame by frame; and its report.
 //! - [`report`]: the match report as JSON and as a human summary.
+//! - [`scenario`]: skill scenarios over many seeded trials (`robosoccer scenario`).
 //! - [`track`]: tracking a recorded stream of detection frames (`robosoccer track`).
 //! - [`camera_io`]: rendering test frames, detecting objects in images, overlays
 //!   (`robosoccer vision`).
@@ -16,6 +17,7 @@ pub mod bench;
 pub mod camera_io;
 pub mod game;
 pub mod report;
+pub mod scenario;
 pub mod track;
 
 pub use game::{Match, MatchConfig, MatchError, Perception};

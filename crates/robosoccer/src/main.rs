@@ -6,7 +6,7 @@ use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use field::FieldProfile;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use robosoccer::{bench, camera_io, track, Match, MatchConfig, Perception};
+use robosoccer::{bench, camera_io, scenario, track, Match, MatchConfig, Perception};
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::PathBuf;
@@ -36,6 +36,27 @@ enum Command {
     /// The overhead camera and the colour vision pipeline.
     #[command(subcommand)]
     Vision(VisionCommand),
+    /// Run a skill scenario over seeded random trials in the simulator.
+    Scenario(ScenarioArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ScenarioName {
+    Goto,
+}
+
+#[derive(Args)]
+struct ScenarioArgs {
+    /// The scenario.
+    #[arg(value_enum)]
+    name: ScenarioName,
+    #[arg(long, default_value_t = 100)]
+    trials: usize,
+    #[arg(long, default_value_t = 1, value_parser = parse_seed)]
+    seed: u64,
+    /// Print one JSON object instead of a summary line.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Subcommand)]
@@ -292,6 +313,27 @@ fn main() -> ExitCode {
         Command::Track(args) => run_track(args),
         Command::Vision(VisionCommand::Render { seed, count, out }) => {
             vision_render(seed, count, &out)
+        }
+        Command::Scenario(args) => {
+            let report = match args.name {
+                ScenarioName::Goto => {
+                    scenario::goto(args.trials, args.seed, &skills::ControlGains::default())
+                }
+            };
+            if args.json {
+                println!("{}", serde_json::to_string(&report).unwrap_or_default());
+            } else {
+                println!(
+                    "{}: {} of {} trials ({:.1} %), {:.2} s on average; {}",
+                    report.scenario,
+                    report.successes,
+                    report.trials,
+                    100.0 * report.success_rate,
+                    report.mean_time_s,
+                    serde_json::Value::Object(report.figures.clone())
+                );
+            }
+            ExitCode::SUCCESS
         }
         Command::Vision(VisionCommand::Calibrate { images, margin }) => {
             let pairs: Vec<(PathBuf, PathBuf)> = images
