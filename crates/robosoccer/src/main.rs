@@ -43,6 +43,9 @@ enum Command {
 #[derive(Clone, Copy, ValueEnum)]
 enum ScenarioName {
     Goto,
+    Avoid,
+    AvoidMoving,
+    Unstick,
 }
 
 #[derive(Args)]
@@ -319,6 +322,9 @@ fn main() -> ExitCode {
                 ScenarioName::Goto => {
                     scenario::goto(args.trials, args.seed, &skills::ControlGains::default())
                 }
+                ScenarioName::Avoid => scenario::avoid(args.trials, args.seed, false),
+                ScenarioName::AvoidMoving => scenario::avoid(args.trials, args.seed, true),
+                ScenarioName::Unstick => scenario::unstick(args.trials, args.seed),
             };
             if args.json {
                 println!("{}", serde_json::to_string(&report).unwrap_or_default());

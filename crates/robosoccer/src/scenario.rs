@@ -122,3 +122,259 @@ pub fn goto(trials: usize, seed: u64, gains: &ControlGains) -> ScenarioReport {
         figures,
     }
 }
+
+/// A fresh simulator with `ours` blue robots and `theirs` yellow ones (base frames), all
+/// parked out of the way, and the ball in a corner.
+fn world(ours: usize, theirs: usize, seed: u64) -> Simulator {
+    let profile = FieldProfile::Robocup97.profile();
+    let f = profile.field;
+    let (a, b) = (vec![RobotFrame::Base; ours], vec![RobotFrame::Base; theirs]);
+    let mut sim = Simulator::new(&profile, [&a, &b], SimConfig::default(), seed);
+    sim.place_ball(
+        Vec2::new(f.half_length() - 60.0, f.half_width() - 60.0),
+        Vec2::zeros(),
+    );
+    sim
+}
+
+fn report(
+    name: &str,
+    trials: usize,
+    successes: usize,
+    total_time: f64,
+    figures: serde_json::Map<String, serde_json::Value>,
+) -> ScenarioReport {
+    ScenarioReport {
+        scenario: name.into(),
+        trials,
+        successes,
+        success_rate: successes as f64 / trials.max(1) as f64,
+        mean_time_s: if successes > 0 {
+            total_time / successes as f64
+        } else {
+            0.0
+        },
+        figures,
+    }
+}
+
+/// Obstacle avoidance: 1 to 4 robots stand (or, with `moving`, wander) between a random
+/// start and a target 900-1500 mm away; the robot must reach the target (within 20 mm,
+/// in 10 s) touching none of them.
+pub fn avoid(trials: usize, seed: u64, moving: bool) -> ScenarioReport {
+    let profile = FieldProfile::Robocup97.profile();
+    let f = profile.field;
+    let gains = ControlGains::default();
+    let params = skills::AvoidanceParams::default();
+    let me = RobotId::new(TeamColor::Blue, 0);
+    let my_radius = RobotFrame::Base.bounding_radius();
+    let (mut successes, mut total_time, mut contact_trials) = (0, 0.0, 0);
+    for trial in 0..trials {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(
+            seed.wrapping_mul(104_729).wrapping_add(trial as u64),
+        );
+        let n = 1 + trial % 4;
+        let mut sim = world(1, n, rng.random());
+        let (start, target) = loop {
+            let s = Vec2::new(
+                (rng.random::<f64>() - 0.5) * 2000.0,
+                (rng.random::<f64>() - 0.5) * 1000.0,
+            );
+            let t = Vec2::new(
+                (rng.random::<f64>() - 0.5) * 2000.0,
+                (rng.random::<f64>() - 0.5) * 1000.0,
+            );
+            if (900.0..=1500.0).contains(&(t - s).norm()) {
+                break (s, t);
+            }
+        };
+        let dir = (target - start).normalize();
+        let left = Vec2::new(-dir.y, dir.x);
+        let _ = sim.place_robot(
+            me,
+            Pose::new(
+                start.x,
+                start.y,
+                (rng.random::<f64>() - 0.5) * std::f64::consts::TAU,
+            ),
+        );
+        let length = (target - start).norm();
+        let mut headings = Vec::new();
+        for k in 0..n {
+            // Spread along the way, near the line.
+            let along = length * (0.25 + 0.5 * (k as f64 + rng.random::<f64>()) / n as f64);
+            let across = (rng.random::<f64>() - 0.5) * 120.0;
+            let p = start + dir * along + left * across;
+            let h = rng.random::<f64>() * std::f64::consts::TAU;
+            headings.push(h);
+            let _ = sim.place_robot(
+                RobotId::new(TeamColor::Yellow, k as u8),
+                Pose::new(p.x, p.y, h),
+            );
+        }
+        let (mut reached, mut touched) = (None, false);
+        let mut avoider = skills::Avoider::default();
+        for frame in 0..(10.0 * profile.camera_rate) as usize {
+            let state = sim.state();
+            let robot = state.robots[0];
+            if (robot.pose.position - target).norm() <= 20.0 {
+                reached = Some(frame as f64 / profile.camera_rate);
+                break;
+            }
+            let obstacles: Vec<skills::Obstacle> = state.robots[1..]
+                .iter()
+                .map(|r| skills::Obstacle {
+                    position: r.pose.position,
+                    radius: r.frame.bounding_radius(),
+                })
+                .collect();
+            let aim = avoider.intermediate_target(
+                robot.pose.position,
+                my_radius,
+                target,
+                &obstacles,
+                &f,
+                &params,
+            );
+            let command = go_to_point(&robot.pose, aim, &gains)
+                .map(|c| within_limits(c, &profile.robot))
+                .unwrap_or(field::RobotCommand::STOP);
+            let _ = sim.command(me, command);
+            if moving {
+                for (k, h) in headings.iter().enumerate() {
+                    // Slow, seeded wandering: forward and turning a little.
+                    let omega = ((frame as f64) / 20.0 + h).sin() * 1.5;
+                    let _ = sim.command(
+                        RobotId::new(TeamColor::Yellow, k as u8),
+                        field::RobotCommand::Velocity { v: 250.0, omega },
+                    );
+                }
+            }
+            sim.step_frame();
+            touched |= sim.robot_contacts(me) > 0;
+        }
+        contact_trials += usize::from(touched);
+        if let (Some(t), false) = (reached, touched) {
+            successes += 1;
+            total_time += t;
+        }
+    }
+    let mut figures = serde_json::Map::new();
+    figures.insert("moving_obstacles".into(), moving.into());
+    figures.insert("trials_with_contact".into(), contact_trials.into());
+    figures.insert(
+        "contact_rate".into(),
+        (contact_trials as f64 / trials.max(1) as f64).into(),
+    );
+    report(
+        if moving { "avoid-moving" } else { "avoid" },
+        trials,
+        successes,
+        total_time,
+        figures,
+    )
+}
+
+/// Unsticking: a robot driven by its own command into a wall (half the trials) or into
+/// another robot (the other half) must free itself, backing 50 mm or more away from what
+/// it pushed against, within 2 s.
+pub fn unstick(trials: usize, seed: u64) -> ScenarioReport {
+    let profile = FieldProfile::Robocup97.profile();
+    let f = profile.field;
+    let gains = ControlGains::default();
+    let params = skills::UnstickParams::default();
+    let me = RobotId::new(TeamColor::Blue, 0);
+    let (mut successes, mut total_time) = (0, 0.0);
+    for trial in 0..trials {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(
+            seed.wrapping_mul(15_485_863).wrapping_add(trial as u64),
+        );
+        let mut sim = world(1, 1, rng.random());
+        let against_wall = trial % 2 == 0;
+        let x = (rng.random::<f64>() - 0.5) * 1800.0;
+        let tilt = (rng.random::<f64>() - 0.5) * 0.6;
+        let (start, heading, obstacle, push_to) = if against_wall {
+            // Facing the side wall, touching it.
+            let y = f.half_width() - 62.0;
+            let p = Vec2::new(x, y);
+            (
+                p,
+                std::f64::consts::FRAC_PI_2 + tilt,
+                Vec2::new(x, f.half_width()),
+                Vec2::new(x, f.half_width() + 400.0),
+            )
+        } else {
+            let p = Vec2::new(x, 0.0);
+            let other = Vec2::new(x + 125.0, 0.0);
+            let _ = sim.place_robot(
+                RobotId::new(TeamColor::Yellow, 0),
+                Pose::new(other.x, other.y, 0.0),
+            );
+            (p, tilt, other, Vec2::new(x + 600.0, 0.0))
+        };
+        let _ = sim.place_robot(me, Pose::new(start.x, start.y, heading));
+        let gap = |p: Vec2| {
+            if against_wall {
+                obstacle.y - p.y
+            } else {
+                (p - obstacle).norm()
+            }
+        };
+        let start_gap = gap(start);
+        let mut unsticker = skills::Unsticker::default();
+        let mut freed = None;
+        for frame in 0..(2.0 * profile.camera_rate) as usize {
+            let t = frame as f64 / profile.camera_rate;
+            let state = sim.state();
+            let robot = state.robots[0];
+            if gap(robot.pose.position) >= start_gap + 50.0 {
+                freed = Some(t);
+                break;
+            }
+            let obstacles: Vec<skills::Obstacle> = state.robots[1..]
+                .iter()
+                .map(|r| skills::Obstacle {
+                    position: r.pose.position,
+                    radius: r.frame.bounding_radius(),
+                })
+                .collect();
+            // The robot's own command pushes it into the obstacle ...
+            let wanted =
+                go_to_point(&robot.pose, push_to, &gains).unwrap_or(field::RobotCommand::STOP);
+            let commanded = match wanted {
+                field::RobotCommand::Velocity { v, .. } => v,
+                field::RobotCommand::Wheels { left, right } => (left + right) / 2.0,
+            };
+            // ... until unsticking takes over.
+            let command = match unsticker.update(
+                t,
+                skills::Motion {
+                    commanded_speed: commanded,
+                    speed: robot.velocity.norm(),
+                    position: robot.pose.position,
+                },
+                &obstacles,
+                &f,
+                &params,
+            ) {
+                Some(escape) => {
+                    go_to_point(&robot.pose, escape, &gains).unwrap_or(field::RobotCommand::STOP)
+                }
+                None => wanted,
+            };
+            let _ = sim.command(me, within_limits(command, &profile.robot));
+            sim.step_frame();
+        }
+        if let Some(t) = freed {
+            successes += 1;
+            total_time += t;
+        }
+    }
+    report(
+        "unstick",
+        trials,
+        successes,
+        total_time,
+        serde_json::Map::new(),
+    )
+}

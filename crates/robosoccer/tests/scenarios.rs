@@ -11,5 +11,8 @@ fn go_to_point_reaches_random_targets_and_drives_backwards_to_those_behind() {
     let behind = r.figures["targets_behind"].as_u64().unwrap();
     let backwards = r.figures["reached_backwards"].as_u64().unwrap();
     assert!(behind >= 150);
-    assert!(backwards as f64 >= 0.99 * behind as f64, "{backwards} of {behind}");
+    assert!(
+        backwards as f64 >= 0.99 * behind as f64,
+        "{backwards} of {behind}"
+    );
 }

@@ -329,6 +329,27 @@ impl Simulator {
         std::mem::take(&mut self.touches)
     }
 
+    /// How many other robots robot `id` is touching now: the gap between their frames
+    /// (measured on the shapes themselves) under a millimetre.
+    pub fn robot_contacts(&self, id: RobotId) -> usize {
+        let shape_of = |r: &SimRobot| {
+            let collider = self.world.colliders.get(r.collider)?;
+            Some((*collider.position(), collider.shape()))
+        };
+        let Some((pose, shape)) = self.robots.iter().find(|r| r.id == id).and_then(shape_of) else {
+            return 0;
+        };
+        self.robots
+            .iter()
+            .filter(|r| r.id != id)
+            .filter_map(shape_of)
+            .filter(|(other_pose, other)| {
+                rapier2d::parry::query::distance(&pose, shape, other_pose, *other)
+                    .is_ok_and(|d| d.distance < 0.001)
+            })
+            .count()
+    }
+
     /// The robots in contact with the ball now.
     pub fn touching_ball(&self) -> impl Iterator<Item = RobotId> + '_ {
         self.robots.iter().filter(|r| r.touching).map(|r| r.id)
