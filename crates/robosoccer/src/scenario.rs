@@ -294,7 +294,11 @@ pub fn unstick(trials: usize, seed: u64) -> ScenarioReport {
         let x = (rng.random::<f64>() - 0.5) * 1800.0;
         let tilt = (rng.random::<f64>() - 0.5) * 0.6;
         let (start, heading, obstacle, push_to) = if against_wall {
-            // Facing the side wall, touching it.
+            // The other robot far away; ours facing the side wall, touching it.
+            let _ = sim.place_robot(
+                RobotId::new(TeamColor::Yellow, 0),
+                Pose::new(-1200.0, -600.0, 0.0),
+            );
             let y = f.half_width() - 62.0;
             let p = Vec2::new(x, y);
             (
@@ -304,22 +308,23 @@ pub fn unstick(trials: usize, seed: u64) -> ScenarioReport {
                 Vec2::new(x, f.half_width() + 400.0),
             )
         } else {
-            let p = Vec2::new(x, 0.0);
-            let other = Vec2::new(x + 125.0, 0.0);
+            // Pushing another robot that stands against the side wall.
+            let other = Vec2::new(x, f.half_width() - 62.0);
             let _ = sim.place_robot(
                 RobotId::new(TeamColor::Yellow, 0),
                 Pose::new(other.x, other.y, 0.0),
             );
-            (p, tilt, other, Vec2::new(x + 600.0, 0.0))
+            let p = Vec2::new(x, other.y - 124.0);
+            (
+                p,
+                std::f64::consts::FRAC_PI_2 + tilt,
+                other,
+                Vec2::new(x, f.half_width() + 400.0),
+            )
         };
         let _ = sim.place_robot(me, Pose::new(start.x, start.y, heading));
-        let gap = |p: Vec2| {
-            if against_wall {
-                obstacle.y - p.y
-            } else {
-                (p - obstacle).norm()
-            }
-        };
+        // The wall and the pinned robot both lie across the line y = const.
+        let gap = |p: Vec2| obstacle.y - p.y;
         let start_gap = gap(start);
         let mut unsticker = skills::Unsticker::default();
         let mut freed = None;

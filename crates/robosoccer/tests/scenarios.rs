@@ -16,3 +16,21 @@ fn go_to_point_reaches_random_targets_and_drives_backwards_to_those_behind() {
         "{backwards} of {behind}"
     );
 }
+
+#[test]
+fn obstacle_avoidance_reaches_the_target_past_static_robots_without_touching_them() {
+    let r = scenario::avoid(300, 1, false);
+    eprintln!("{}", serde_json::to_string(&r).unwrap());
+    assert!(r.success_rate >= 0.95, "{}", r.success_rate);
+    // With wandering robots the contact rate is reported, and stays low.
+    let moving = scenario::avoid(200, 2, true);
+    eprintln!("{}", serde_json::to_string(&moving).unwrap());
+    assert!(moving.figures["contact_rate"].as_f64().unwrap() < 0.3);
+}
+
+#[test]
+fn a_robot_pinned_by_its_own_command_frees_itself_within_two_seconds() {
+    let r = scenario::unstick(300, 1);
+    eprintln!("{}", serde_json::to_string(&r).unwrap());
+    assert!(r.success_rate >= 0.95, "{}", r.success_rate);
+}

@@ -15,6 +15,9 @@ pub struct UnstickParams {
     pub commanded_speed: f64,
     /// ... that moves slower than this (mm/s) ...
     pub moving_speed: f64,
+    /// ... or stays within this distance (mm) of where it was (it may jitter against
+    /// what holds it) ...
+    pub still_distance: f64,
     /// ... for this long (s) is stuck.
     pub stuck_after: f64,
     /// It then backs away for this long (s) ...
@@ -28,6 +31,7 @@ impl Default for UnstickParams {
         UnstickParams {
             commanded_speed: 200.0,
             moving_speed: 40.0,
+            still_distance: 20.0,
             stuck_after: 0.3,
             escape_time: 0.6,
             escape_distance: 200.0,
@@ -48,8 +52,8 @@ pub struct Motion {
 /// One robot's unsticking state: frozen into plain values, so it can be replayed.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Unsticker {
-    /// Since when the robot has been commanded but not moving.
-    still_since: Option<f64>,
+    /// Since when, and from where, the robot has been commanded but not moving.
+    still_since: Option<(f64, Vec2)>,
     /// Until when, and towards where, it is escaping.
     escape: Option<(f64, Vec2)>,
 }
@@ -77,16 +81,21 @@ impl Unsticker {
             self.escape = None;
             self.still_since = None;
         }
-        if commanded_speed.abs() > params.commanded_speed && speed < params.moving_speed {
-            let since = *self.still_since.get_or_insert(t);
-            if t - since >= params.stuck_after {
+        let commanded = commanded_speed.abs() > params.commanded_speed;
+        let (since, from) = *self.still_since.get_or_insert((t, me));
+        let still = speed < params.moving_speed || (me - from).norm() < params.still_distance;
+        if commanded && still {
+            if (me - from).norm() >= params.still_distance {
+                // Slow, but getting somewhere: start counting again from here.
+                self.still_since = Some((t, me));
+            } else if t - since >= params.stuck_after {
                 let away = away_from_closest(me, obstacles, field);
                 let towards = me + away * params.escape_distance;
                 self.escape = Some((t + params.escape_time, towards));
                 return Some(towards);
             }
         } else {
-            self.still_since = None;
+            self.still_since = Some((t, me));
         }
         None
     }
@@ -202,33 +211,14 @@ mod tests {
             None
         );
         // Moving normally is never stuck.
-        assert_eq!(
-            u.update(
-                2.0,
-                Motion {
-                    commanded_speed: 600.0,
-                    speed: 500.0,
-                    position: me
-                },
-                &[],
-                &f,
-                &p
-            ),
-            None
-        );
-        assert_eq!(
-            u.update(
-                3.0,
-                Motion {
-                    commanded_speed: 600.0,
-                    speed: 500.0,
-                    position: me
-                },
-                &[],
-                &f,
-                &p
-            ),
-            None
-        );
+        for k in 0..10 {
+            let t = 2.0 + 0.1 * k as f64;
+            let moving = Motion {
+                commanded_speed: 600.0,
+                speed: 500.0,
+                position: me + Vec2::new(50.0 * k as f64, -100.0),
+            };
+            assert_eq!(u.update(t, moving, &[], &f, &p), None, "{t}");
+        }
     }
 }
