@@ -46,6 +46,9 @@ enum ScenarioName {
     Avoid,
     AvoidMoving,
     Unstick,
+    Collect,
+    CollectMoving,
+    Intercept,
 }
 
 #[derive(Args)]
@@ -325,6 +328,9 @@ fn main() -> ExitCode {
                 ScenarioName::Avoid => scenario::avoid(args.trials, args.seed, false),
                 ScenarioName::AvoidMoving => scenario::avoid(args.trials, args.seed, true),
                 ScenarioName::Unstick => scenario::unstick(args.trials, args.seed),
+                ScenarioName::Collect => scenario::collect(args.trials, args.seed, false),
+                ScenarioName::CollectMoving => scenario::collect(args.trials, args.seed, true),
+                ScenarioName::Intercept => scenario::intercept(args.trials, args.seed),
             };
             if args.json {
                 println!("{}", serde_json::to_string(&report).unwrap_or_default());

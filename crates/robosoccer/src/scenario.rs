@@ -383,3 +383,275 @@ pub fn unstick(trials: usize, seed: u64) -> ScenarioReport {
         serde_json::Map::new(),
     )
 }
+
+/// The ball as the skills see it in these scenarios: exact, with the profile's rolling
+/// friction for predictions.
+fn ball_estimate(state: &field::WorldState, profile: &field::Profile) -> tracking::BallEstimate {
+    let dt = profile.frame_period();
+    tracking::BallEstimate {
+        position: state.ball.position,
+        velocity: state.ball.velocity,
+        lambda: tracking::lambda_for_deceleration(
+            state.ball.velocity.norm(),
+            profile.ball.rolling_deceleration,
+            dt,
+        ),
+        time_step: dt,
+        covariance: [[0.0; 5]; 5],
+    }
+}
+
+/// The command for a ball-handling action.
+fn act(
+    pose: &Pose,
+    action: skills::BallAction,
+    gains: &ControlGains,
+    model: &field::RobotModel,
+) -> field::RobotCommand {
+    let gains = match action {
+        skills::BallAction::GoTo(_) => *gains,
+        skills::BallAction::GoToAt(_, speed) => ControlGains {
+            alpha: gains.alpha.min(speed.max(50.0)),
+            ..*gains
+        },
+    };
+    go_to_point(pose, action.point(), &gains)
+        .map(|c| within_limits(c, model))
+        .unwrap_or(field::RobotCommand::STOP)
+}
+
+/// Where to drive the ball into the +x goal: inside it, level with the ball as far as the
+/// posts let a robot's width through, so that the last push goes straight in.
+fn shot_target(state: &field::WorldState, profile: &field::Profile) -> Vec2 {
+    let f = profile.field;
+    let room = (f.goal_width / 2.0 - RobotFrame::Base.width() / 2.0 - 20.0).max(0.0);
+    Vec2::new(
+        f.half_length() + f.goal_depth / 2.0,
+        state.ball.position.y.clamp(-room, room),
+    )
+}
+
+/// `command`, unless the robot is stuck: then the unsticking escape (paper 4.1: the
+/// skills run with unsticking underneath).
+fn unstuck(
+    command: field::RobotCommand,
+    unsticker: &mut skills::Unsticker,
+    t: f64,
+    robot: &field::RobotState,
+    profile: &field::Profile,
+    gains: &ControlGains,
+) -> field::RobotCommand {
+    let commanded_speed = match command {
+        field::RobotCommand::Velocity { v, .. } => v,
+        field::RobotCommand::Wheels { left, right } => (left + right) / 2.0,
+    };
+    let motion = skills::Motion {
+        commanded_speed,
+        speed: robot.velocity.norm(),
+        position: robot.pose.position,
+    };
+    match unsticker.update(
+        t,
+        motion,
+        &[],
+        &profile.field,
+        &skills::UnstickParams::default(),
+    ) {
+        Some(escape) => go_to_point(&robot.pose, escape, gains)
+            .map(|c| within_limits(c, &profile.robot))
+            .unwrap_or(field::RobotCommand::STOP),
+        None => command,
+    }
+}
+
+fn in_goal(state: &field::WorldState, profile: &field::Profile) -> bool {
+    let f = profile.field;
+    let b = state.ball.position;
+    b.x > f.half_length() + profile.ball.radius() && b.y.abs() < f.goal_width / 2.0
+}
+
+/// Ball collection: a ball (still, or with `moving` rolling slowly at 150-300 mm/s)
+/// somewhere in the attacking half, the robot elsewhere in it; the ball must go into the
+/// empty goal at +x within 15 s.
+pub fn collect(trials: usize, seed: u64, moving: bool) -> ScenarioReport {
+    let profile = FieldProfile::Robocup97.profile();
+    let f = profile.field;
+    let gains = ControlGains::default();
+    let params = skills::BallHandlingParams::default();
+    let bodies = skills::Bodies {
+        robot_half_length: RobotFrame::Base.length() / 2.0,
+        robot_radius: RobotFrame::Base.bounding_radius(),
+        ball_radius: profile.ball.radius(),
+    };
+    let me = RobotId::new(TeamColor::Blue, 0);
+    let (mut successes, mut total_time) = (0, 0.0);
+    for trial in 0..trials {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(
+            seed.wrapping_mul(32_452_843).wrapping_add(trial as u64),
+        );
+        let mut sim = world(1, 0, rng.random());
+        let spot = |r: &mut rand_chacha::ChaCha8Rng| {
+            Vec2::new(
+                150.0 + r.random::<f64>() * (f.half_length() - 400.0),
+                (r.random::<f64>() - 0.5) * (f.width - 300.0),
+            )
+        };
+        let ball = spot(&mut rng);
+        let robot = loop {
+            let p = spot(&mut rng);
+            if (p - ball).norm() > 250.0 {
+                break p;
+            }
+        };
+        let velocity = if moving {
+            let a = rng.random::<f64>() * std::f64::consts::TAU;
+            Vec2::new(a.cos(), a.sin()) * (150.0 + 150.0 * rng.random::<f64>())
+        } else {
+            Vec2::zeros()
+        };
+        sim.place_ball(ball, velocity);
+        let _ = sim.place_robot(
+            me,
+            Pose::new(
+                robot.x,
+                robot.y,
+                (rng.random::<f64>() - 0.5) * std::f64::consts::TAU,
+            ),
+        );
+        let mut scored = None;
+        let mut unsticker = skills::Unsticker::default();
+        for frame in 0..(15.0 * profile.camera_rate) as usize {
+            let state = sim.state();
+            if in_goal(&state, &profile) {
+                scored = Some(frame as f64 / profile.camera_rate);
+                break;
+            }
+            let pose = state.robots[0].pose;
+            let action = skills::collect(
+                &pose,
+                &ball_estimate(&state, &profile),
+                shot_target(&state, &profile),
+                &bodies,
+                &f,
+                &params,
+            );
+            let command = act(&pose, action, &gains, &profile.robot);
+            let t = frame as f64 / profile.camera_rate;
+            let _ = sim.command(
+                me,
+                unstuck(
+                    command,
+                    &mut unsticker,
+                    t,
+                    &state.robots[0],
+                    &profile,
+                    &gains,
+                ),
+            );
+            sim.step_frame();
+        }
+        if let Some(t) = scored {
+            successes += 1;
+            total_time += t;
+        }
+    }
+    let mut figures = serde_json::Map::new();
+    figures.insert("moving_ball".into(), moving.into());
+    report(
+        if moving { "collect-moving" } else { "collect" },
+        trials,
+        successes,
+        total_time,
+        figures,
+    )
+}
+
+/// Ball interception: the robot stands before the +x goal, the ball is rolled at 500-900
+/// mm/s across the robot's line to the goal; it must be met and redirected into the
+/// goal within 6 s.
+pub fn intercept(trials: usize, seed: u64) -> ScenarioReport {
+    let profile = FieldProfile::Robocup97.profile();
+    let f = profile.field;
+    let gains = ControlGains::default();
+    let params = skills::BallHandlingParams::default();
+    let bodies = skills::Bodies {
+        robot_half_length: RobotFrame::Base.length() / 2.0,
+        robot_radius: RobotFrame::Base.bounding_radius(),
+        ball_radius: profile.ball.radius(),
+    };
+    let me = RobotId::new(TeamColor::Blue, 0);
+    let goal = f.goal_center(1.0);
+    let (mut successes, mut total_time, mut intercepted) = (0, 0.0, 0);
+    for trial in 0..trials {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(
+            seed.wrapping_mul(49_979_687).wrapping_add(trial as u64),
+        );
+        let mut sim = world(1, 0, rng.random());
+        // The robot 500-900 mm in front of the goal, a little to one side.
+        let robot = Vec2::new(
+            f.half_length() - 500.0 - 400.0 * rng.random::<f64>(),
+            (rng.random::<f64>() - 0.5) * 400.0,
+        );
+        let line = (goal - robot).normalize();
+        // Where the ball will cross the robot's line: part way to the goal.
+        let crossing = robot + line * ((goal - robot).norm() * (0.25 + 0.35 * rng.random::<f64>()));
+        // Rolled from one side, roughly across the line.
+        let side = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+        let across = Vec2::new(-line.y, line.x) * side;
+        let angle = (rng.random::<f64>() - 0.5) * 0.8;
+        let dir = field::geometry::unit(across.y.atan2(across.x) + std::f64::consts::PI + angle);
+        let speed = 500.0 + 400.0 * rng.random::<f64>();
+        let start = crossing - dir * (speed * 0.9);
+        let start = Vec2::new(
+            start
+                .x
+                .clamp(-f.half_length() + 60.0, f.half_length() - 60.0),
+            start.y.clamp(-f.half_width() + 60.0, f.half_width() - 60.0),
+        );
+        sim.place_ball(start, (crossing - start).normalize() * speed);
+        let _ = sim.place_robot(me, Pose::new(robot.x, robot.y, line.y.atan2(line.x)));
+        let (mut scored, mut used_intercept) = (None, false);
+        let mut unsticker = skills::Unsticker::default();
+        for frame in 0..(6.0 * profile.camera_rate) as usize {
+            let state = sim.state();
+            if in_goal(&state, &profile) {
+                scored = Some(frame as f64 / profile.camera_rate);
+                break;
+            }
+            let pose = state.robots[0].pose;
+            let ball = ball_estimate(&state, &profile);
+            let action = skills::handle_ball(
+                &pose,
+                &ball,
+                shot_target(&state, &profile),
+                &bodies,
+                profile.robot.top_speed,
+                &f,
+                &params,
+            );
+            used_intercept |= matches!(action, skills::BallAction::GoToAt(..));
+            let command = act(&pose, action, &gains, &profile.robot);
+            let t = frame as f64 / profile.camera_rate;
+            let _ = sim.command(
+                me,
+                unstuck(
+                    command,
+                    &mut unsticker,
+                    t,
+                    &state.robots[0],
+                    &profile,
+                    &gains,
+                ),
+            );
+            sim.step_frame();
+        }
+        intercepted += usize::from(used_intercept);
+        if let Some(t) = scored {
+            successes += 1;
+            total_time += t;
+        }
+    }
+    let mut figures = serde_json::Map::new();
+    figures.insert("trials_intercepting".into(), intercepted.into());
+    report("intercept", trials, successes, total_time, figures)
+}

@@ -34,3 +34,20 @@ fn a_robot_pinned_by_its_own_command_frees_itself_within_two_seconds() {
     eprintln!("{}", serde_json::to_string(&r).unwrap());
     assert!(r.success_rate >= 0.95, "{}", r.success_rate);
 }
+
+#[test]
+fn ball_collection_drives_still_and_slowly_moving_balls_into_the_empty_goal() {
+    let still = scenario::collect(300, 1, false);
+    eprintln!("{}", serde_json::to_string(&still).unwrap());
+    assert!(still.success_rate >= 0.95, "{}", still.success_rate);
+    let moving = scenario::collect(300, 2, true);
+    eprintln!("{}", serde_json::to_string(&moving).unwrap());
+    assert!(moving.success_rate >= 0.85, "{}", moving.success_rate);
+}
+
+#[test]
+fn a_ball_rolled_across_the_robots_line_is_intercepted_into_the_goal() {
+    let r = scenario::intercept(300, 1);
+    eprintln!("{}", serde_json::to_string(&r).unwrap());
+    assert!(r.success_rate >= 0.8, "{}", r.success_rate);
+}

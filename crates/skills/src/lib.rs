@@ -3,13 +3,16 @@
 //! # Layout
 //!
 //! - [`reactive_control`]: the reactive non-holonomic control law and go-to-point.
+//! - [`ball_handling`]: ball collection and ball interception, and the choice between them.
 //! - [`obstacle_avoidance`]: intermediate targets round the first obstacle in the way.
 //! - [`unstick`]: backing away from the closest obstacle when commanded but not moving.
 
+pub mod ball_handling;
 pub mod obstacle_avoidance;
 pub mod reactive_control;
 pub mod unstick;
 
+pub use ball_handling::{collect, handle_ball, intercept, BallAction, BallHandlingParams, Bodies};
 pub use obstacle_avoidance::{intermediate_target, AvoidanceParams, Avoider, Obstacle};
 pub use reactive_control::{go_to_point, within_limits, ControlGains, SkillError};
 pub use unstick::{Motion, UnstickParams, Unsticker};
