@@ -157,3 +157,62 @@ pub fn vision(frames: usize, rounds: usize, seed: u64) -> VisionBench {
         render_ms,
     }
 }
+
+/// The cost of one robot's control decision: obstacle avoidance among 9 other robots,
+/// the reactive control law and the wheel limits.
+#[derive(Debug, Clone, Serialize)]
+pub struct SkillBench {
+    pub decisions: usize,
+    /// Mean time per decision, microseconds.
+    pub decision_us: f64,
+}
+
+pub fn skills(decisions: usize, seed: u64) -> SkillBench {
+    use rand::{RngExt, SeedableRng};
+    let profile = field::FieldProfile::Robocup97.profile();
+    let f = profile.field;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut spot = || {
+        field::Vec2::new(
+            (rng.random::<f64>() - 0.5) * 2400.0,
+            (rng.random::<f64>() - 0.5) * 1300.0,
+        )
+    };
+    // A few hundred situations, cycled through, so the inputs are not constant.
+    let situations: Vec<(field::Pose, field::Vec2, Vec<skills::Obstacle>)> = (0..256)
+        .map(|k| {
+            let me = spot();
+            let obstacles = (0..9)
+                .map(|_| skills::Obstacle {
+                    position: spot(),
+                    radius: field::RobotFrame::Base.bounding_radius(),
+                })
+                .collect();
+            (
+                field::Pose::new(me.x, me.y, k as f64 * 0.1),
+                spot(),
+                obstacles,
+            )
+        })
+        .collect();
+    let gains = skills::ControlGains::default();
+    let params = skills::AvoidanceParams::default();
+    let radius = field::RobotFrame::Base.bounding_radius();
+    let started = Instant::now();
+    let mut sink = 0.0;
+    for k in 0..decisions {
+        let (pose, target, obstacles) = &situations[k % situations.len()];
+        let aim =
+            skills::intermediate_target(pose.position, radius, *target, obstacles, &f, &params);
+        let command = skills::go_to_point(pose, aim, &gains)
+            .map(|c| skills::within_limits(c, &profile.robot))
+            .unwrap_or(field::RobotCommand::STOP);
+        sink += command.wheel_speeds(profile.robot.wheel_base).0;
+    }
+    let decision_us = started.elapsed().as_secs_f64() * 1e6 / decisions.max(1) as f64;
+    std::hint::black_box(sink);
+    SkillBench {
+        decisions,
+        decision_us,
+    }
+}

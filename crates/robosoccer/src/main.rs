@@ -196,6 +196,10 @@ struct BenchArgs {
     /// Instead of matches: the cost of vision (and of rendering) per camera frame.
     #[arg(long, conflicts_with = "association")]
     vision: bool,
+    /// Instead of matches: the cost of one robot's control decision (avoidance among 9
+    /// others, control law, limits).
+    #[arg(long, conflicts_with_all = ["association", "vision"])]
+    skills: bool,
     /// Print one JSON object per mode.
     #[arg(long)]
     json: bool,
@@ -588,6 +592,15 @@ fn vision_detect(
 
 fn run_bench(args: BenchArgs) -> ExitCode {
     let config = args.game.config();
+    if args.skills {
+        let r = bench::skills(1_000_000, config.seed);
+        if args.json {
+            println!("{}", serde_json::to_string(&r).unwrap_or_default());
+        } else {
+            println!("skills: {:.3} us per control decision (avoidance among 9 robots), over {} decisions", r.decision_us, r.decisions);
+        }
+        return ExitCode::SUCCESS;
+    }
     if args.vision {
         let r = bench::vision(100, 10, config.seed);
         if args.json {

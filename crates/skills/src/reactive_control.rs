@@ -101,6 +101,31 @@ pub fn go_to_point(
     })
 }
 
+/// Go-to-point with a final heading: drives to `target`, then turns in place until the
+/// robot faces `heading` (within `tolerance` rad).
+pub fn go_to_pose(
+    pose: &Pose,
+    target: Vec2,
+    heading: f64,
+    tolerance: f64,
+    gains: &ControlGains,
+) -> Result<RobotCommand, SkillError> {
+    if !heading.is_finite() {
+        return Err(SkillError::NotFinite);
+    }
+    let drive = go_to_point(pose, target, gains)?;
+    if drive != RobotCommand::STOP {
+        return Ok(drive);
+    }
+    let error = normalize_angle(heading - pose.heading);
+    if error.abs() <= tolerance {
+        return Ok(RobotCommand::STOP);
+    }
+    // Proportional near the end so as not to overshoot, in-place speed elsewhere.
+    let omega = (gains.beta * error).clamp(-gains.beta0, gains.beta0);
+    Ok(RobotCommand::Velocity { v: 0.0, omega })
+}
+
 /// `command` brought within `model`'s limits: both wheels scaled down together (so the
 /// path's curvature is kept) until neither exceeds the top speed.
 pub fn within_limits(command: RobotCommand, model: &RobotModel) -> RobotCommand {
@@ -178,6 +203,22 @@ mod tests {
             ),
             RobotCommand::STOP
         );
+    }
+
+    #[test]
+    fn at_the_target_it_turns_to_the_final_heading() {
+        let g = ControlGains::default();
+        let pose = Pose::new(100.0, 0.0, 0.0);
+        let here = Vec2::new(100.0, 0.0);
+        match go_to_pose(&pose, here, 1.0, 0.05, &g).unwrap() {
+            RobotCommand::Velocity { v, omega } => assert!(v == 0.0 && omega > 0.0),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(
+            go_to_pose(&pose, here, 0.01, 0.05, &g).unwrap(),
+            RobotCommand::STOP
+        );
+        assert!(go_to_pose(&pose, here, f64::NAN, 0.05, &g).is_err());
     }
 
     #[test]
