@@ -11,10 +11,12 @@
 //! - [`track`]: tracking a recorded stream of detection frames (`robosoccer track`).
 //! - [`camera_io`]: rendering test frames, detecting objects in images, overlays
 //!   (`robosoccer vision`).
+//! - [`figures`]: the skills drawn as the paper's Figures 3 to 5 (`robosoccer plot`).
 //! - [`bench`]: whole-pipeline speed figures (`robosoccer bench`).
 
 pub mod bench;
 pub mod camera_io;
+pub mod figures;
 pub mod game;
 pub mod report;
 pub mod scenario;

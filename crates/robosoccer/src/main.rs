@@ -38,6 +38,27 @@ enum Command {
     Vision(VisionCommand),
     /// Run a skill scenario over seeded random trials in the simulator.
     Scenario(ScenarioArgs),
+    /// Draw one trial of a skill as the paper's figures do.
+    Plot(PlotArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PlotName {
+    Control,
+    Collect,
+    Intercept,
+    Avoid,
+}
+
+#[derive(Args)]
+struct PlotArgs {
+    #[arg(value_enum)]
+    name: PlotName,
+    /// The PNG to write.
+    #[arg(long)]
+    out: PathBuf,
+    #[arg(long, default_value_t = 1, value_parser = parse_seed)]
+    seed: u64,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -323,6 +344,24 @@ fn main() -> ExitCode {
         Command::Track(args) => run_track(args),
         Command::Vision(VisionCommand::Render { seed, count, out }) => {
             vision_render(seed, count, &out)
+        }
+        Command::Plot(args) => {
+            let kind = match args.name {
+                PlotName::Control => scenario::Traced::Control,
+                PlotName::Collect => scenario::Traced::Collect,
+                PlotName::Intercept => scenario::Traced::Intercept,
+                PlotName::Avoid => scenario::Traced::Avoid,
+            };
+            match robosoccer::figures::plot(kind, args.seed, &args.out) {
+                Ok(t) => {
+                    println!("wrote {} ({} frames)", args.out.display(), t.robot.len());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
         }
         Command::Scenario(args) => {
             let report = match args.name {

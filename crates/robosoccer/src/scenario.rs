@@ -22,10 +22,72 @@ pub struct ScenarioReport {
     pub figures: serde_json::Map<String, serde_json::Value>,
 }
 
+/// What one trial looked like, for figures: the robot's, the ball's and the other robots'
+/// paths, the target, and the points the robot aimed at.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Trace {
+    pub robot: Vec<Vec2>,
+    pub ball: Vec<Vec2>,
+    pub others: Vec<Vec<Vec2>>,
+    pub target: Option<Vec2>,
+    pub aims: Vec<Vec2>,
+}
+
+impl Trace {
+    fn record(&mut self, state: &field::WorldState) {
+        self.robot.push(state.robots[0].pose.position);
+        self.ball.push(state.ball.position);
+        for (k, r) in state.robots[1..].iter().enumerate() {
+            if self.others.len() <= k {
+                self.others.push(Vec::new());
+            }
+            self.others[k].push(r.pose.position);
+        }
+    }
+}
+
+/// The scenarios `trace` can draw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Traced {
+    Control,
+    Collect,
+    Intercept,
+    Avoid,
+}
+
+/// One trial of a scenario, recorded.
+pub fn trace(kind: Traced, seed: u64) -> Trace {
+    let mut trace = Trace::default();
+    match kind {
+        Traced::Control => {
+            goto_run(1, seed, &ControlGains::default(), Some(&mut trace));
+        }
+        Traced::Collect => {
+            collect_run(1, seed, false, Some(&mut trace));
+        }
+        Traced::Intercept => {
+            intercept_run(1, seed, Some(&mut trace));
+        }
+        Traced::Avoid => {
+            avoid_run(1, seed, false, Some(&mut trace));
+        }
+    }
+    trace
+}
+
 /// Go-to-point: from a random pose to a random target 200-1200 mm away (a third of them
 /// behind the robot), within 20 mm in 10 s. A target behind must be reached driving
 /// backwards (heading independence), not by turning round first.
 pub fn goto(trials: usize, seed: u64, gains: &ControlGains) -> ScenarioReport {
+    goto_run(trials, seed, gains, None)
+}
+
+fn goto_run(
+    trials: usize,
+    seed: u64,
+    gains: &ControlGains,
+    mut trace: Option<&mut Trace>,
+) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
     let me = RobotId::new(TeamColor::Blue, 0);
     let f = profile.field;
@@ -75,6 +137,10 @@ pub fn goto(trials: usize, seed: u64, gains: &ControlGains) -> ScenarioReport {
         let frames_max = (10.0 * profile.camera_rate) as usize;
         for k in 0..frames_max {
             let state = sim.state();
+            if let Some(t) = trace.as_deref_mut() {
+                t.record(&state);
+                t.target = Some(target);
+            }
             let robot = state.robots[0];
             if (robot.pose.position - target).norm() <= 20.0 {
                 reached = Some(k as f64 / profile.camera_rate);
@@ -162,6 +228,15 @@ fn report(
 /// start and a target 900-1500 mm away; the robot must reach the target (within 20 mm,
 /// in 10 s) touching none of them.
 pub fn avoid(trials: usize, seed: u64, moving: bool) -> ScenarioReport {
+    avoid_run(trials, seed, moving, None)
+}
+
+fn avoid_run(
+    trials: usize,
+    seed: u64,
+    moving: bool,
+    mut trace: Option<&mut Trace>,
+) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
     let f = profile.field;
     let gains = ControlGains::default();
@@ -216,6 +291,10 @@ pub fn avoid(trials: usize, seed: u64, moving: bool) -> ScenarioReport {
         let mut avoider = skills::Avoider::default();
         for frame in 0..(10.0 * profile.camera_rate) as usize {
             let state = sim.state();
+            if let Some(t) = trace.as_deref_mut() {
+                t.record(&state);
+                t.target = Some(target);
+            }
             let robot = state.robots[0];
             if (robot.pose.position - target).norm() <= 20.0 {
                 reached = Some(frame as f64 / profile.camera_rate);
@@ -236,6 +315,9 @@ pub fn avoid(trials: usize, seed: u64, moving: bool) -> ScenarioReport {
                 &f,
                 &params,
             );
+            if let Some(t) = trace.as_deref_mut() {
+                t.aims.push(aim);
+            }
             let command = go_to_point(&robot.pose, aim, &gains)
                 .map(|c| within_limits(c, &profile.robot))
                 .unwrap_or(field::RobotCommand::STOP);
@@ -474,6 +556,15 @@ fn in_goal(state: &field::WorldState, profile: &field::Profile) -> bool {
 /// somewhere in the attacking half, the robot elsewhere in it; the ball must go into the
 /// empty goal at +x within 15 s.
 pub fn collect(trials: usize, seed: u64, moving: bool) -> ScenarioReport {
+    collect_run(trials, seed, moving, None)
+}
+
+fn collect_run(
+    trials: usize,
+    seed: u64,
+    moving: bool,
+    mut trace: Option<&mut Trace>,
+) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
     let f = profile.field;
     let gains = ControlGains::default();
@@ -522,6 +613,10 @@ pub fn collect(trials: usize, seed: u64, moving: bool) -> ScenarioReport {
         let mut unsticker = skills::Unsticker::default();
         for frame in 0..(15.0 * profile.camera_rate) as usize {
             let state = sim.state();
+            if let Some(t) = trace.as_deref_mut() {
+                t.record(&state);
+                t.target = Some(shot_target(&state, &profile));
+            }
             if in_goal(&state, &profile) {
                 scored = Some(frame as f64 / profile.camera_rate);
                 break;
@@ -570,6 +665,10 @@ pub fn collect(trials: usize, seed: u64, moving: bool) -> ScenarioReport {
 /// mm/s across the robot's line to the goal; it must be met and redirected into the
 /// goal within 6 s.
 pub fn intercept(trials: usize, seed: u64) -> ScenarioReport {
+    intercept_run(trials, seed, None)
+}
+
+fn intercept_run(trials: usize, seed: u64, mut trace: Option<&mut Trace>) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
     let f = profile.field;
     let gains = ControlGains::default();
@@ -614,6 +713,10 @@ pub fn intercept(trials: usize, seed: u64) -> ScenarioReport {
         let mut unsticker = skills::Unsticker::default();
         for frame in 0..(6.0 * profile.camera_rate) as usize {
             let state = sim.state();
+            if let Some(t) = trace.as_deref_mut() {
+                t.record(&state);
+                t.target = Some(shot_target(&state, &profile));
+            }
             if in_goal(&state, &profile) {
                 scored = Some(frame as f64 / profile.camera_rate);
                 break;

@@ -51,3 +51,29 @@ fn a_ball_rolled_across_the_robots_line_is_intercepted_into_the_goal() {
     eprintln!("{}", serde_json::to_string(&r).unwrap());
     assert!(r.success_rate >= 0.8, "{}", r.success_rate);
 }
+
+#[test]
+fn the_scenario_and_plot_commands_run() {
+    let bin = env!("CARGO_BIN_EXE_robosoccer");
+    let out = std::process::Command::new(bin)
+        .args(["scenario", "goto", "--trials", "20", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["scenario"], "goto");
+    assert_eq!(report["trials"], 20);
+    let png = std::env::temp_dir().join(format!("robosoccer-plot-{}.png", std::process::id()));
+    let out = std::process::Command::new(bin)
+        .args(["plot", "avoid", "--out", png.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(bytes.starts_with(b"\x89PNG"));
+    std::fs::remove_file(&png).ok();
+}
