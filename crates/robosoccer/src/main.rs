@@ -81,6 +81,10 @@ struct ScenarioArgs {
     trials: usize,
     #[arg(long, default_value_t = 1, value_parser = parse_seed)]
     seed: u64,
+    /// Control gains (TOML: alpha, beta, beta0, slow_radius, arrival_tolerance; any key
+    /// alone, the rest defaults).
+    #[arg(long, value_name = "FILE")]
+    gains: Option<PathBuf>,
     /// Print one JSON object instead of a summary line.
     #[arg(long)]
     json: bool,
@@ -364,16 +368,30 @@ fn main() -> ExitCode {
             }
         }
         Command::Scenario(args) => {
+            let gains = match &args.gains {
+                None => skills::ControlGains::default(),
+                Some(path) => match std::fs::read_to_string(path)
+                    .map_err(|e| e.to_string())
+                    .and_then(|text| {
+                        toml::from_str::<skills::ControlGains>(&text)
+                            .map_err(|e| e.message().to_string())
+                    }) {
+                    Ok(g) => g,
+                    Err(e) => {
+                        eprintln!("error: {}: {e}", path.display());
+                        return ExitCode::from(2);
+                    }
+                },
+            };
+            let (trials, seed) = (args.trials, args.seed);
             let report = match args.name {
-                ScenarioName::Goto => {
-                    scenario::goto(args.trials, args.seed, &skills::ControlGains::default())
-                }
-                ScenarioName::Avoid => scenario::avoid(args.trials, args.seed, false),
-                ScenarioName::AvoidMoving => scenario::avoid(args.trials, args.seed, true),
-                ScenarioName::Unstick => scenario::unstick(args.trials, args.seed),
-                ScenarioName::Collect => scenario::collect(args.trials, args.seed, false),
-                ScenarioName::CollectMoving => scenario::collect(args.trials, args.seed, true),
-                ScenarioName::Intercept => scenario::intercept(args.trials, args.seed),
+                ScenarioName::Goto => scenario::goto(trials, seed, &gains),
+                ScenarioName::Avoid => scenario::avoid(trials, seed, false, &gains),
+                ScenarioName::AvoidMoving => scenario::avoid(trials, seed, true, &gains),
+                ScenarioName::Unstick => scenario::unstick(trials, seed, &gains),
+                ScenarioName::Collect => scenario::collect(trials, seed, false, &gains),
+                ScenarioName::CollectMoving => scenario::collect(trials, seed, true, &gains),
+                ScenarioName::Intercept => scenario::intercept(trials, seed, &gains),
             };
             if args.json {
                 println!("{}", serde_json::to_string(&report).unwrap_or_default());

@@ -63,13 +63,13 @@ pub fn trace(kind: Traced, seed: u64) -> Trace {
             goto_run(1, seed, &ControlGains::default(), Some(&mut trace));
         }
         Traced::Collect => {
-            collect_run(1, seed, false, Some(&mut trace));
+            collect_run(1, seed, false, &ControlGains::default(), Some(&mut trace));
         }
         Traced::Intercept => {
-            intercept_run(1, seed, Some(&mut trace));
+            intercept_run(1, seed, &ControlGains::default(), Some(&mut trace));
         }
         Traced::Avoid => {
-            avoid_run(1, seed, false, Some(&mut trace));
+            avoid_run(1, seed, false, &ControlGains::default(), Some(&mut trace));
         }
     }
     trace
@@ -227,19 +227,20 @@ fn report(
 /// Obstacle avoidance: 1 to 4 robots stand (or, with `moving`, wander) between a random
 /// start and a target 900-1500 mm away; the robot must reach the target (within 20 mm,
 /// in 10 s) touching none of them.
-pub fn avoid(trials: usize, seed: u64, moving: bool) -> ScenarioReport {
-    avoid_run(trials, seed, moving, None)
+pub fn avoid(trials: usize, seed: u64, moving: bool, gains: &ControlGains) -> ScenarioReport {
+    avoid_run(trials, seed, moving, gains, None)
 }
 
 fn avoid_run(
     trials: usize,
     seed: u64,
     moving: bool,
+    gains: &ControlGains,
     mut trace: Option<&mut Trace>,
 ) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
     let f = profile.field;
-    let gains = ControlGains::default();
+    let gains = *gains;
     let params = skills::AvoidanceParams::default();
     let me = RobotId::new(TeamColor::Blue, 0);
     let my_radius = RobotFrame::Base.bounding_radius();
@@ -360,10 +361,10 @@ fn avoid_run(
 /// Unsticking: a robot driven by its own command into a wall (half the trials) or into
 /// another robot (the other half) must free itself, backing 50 mm or more away from what
 /// it pushed against, within 2 s.
-pub fn unstick(trials: usize, seed: u64) -> ScenarioReport {
+pub fn unstick(trials: usize, seed: u64, gains: &ControlGains) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
     let f = profile.field;
-    let gains = ControlGains::default();
+    let gains = *gains;
     let params = skills::UnstickParams::default();
     let me = RobotId::new(TeamColor::Blue, 0);
     let (mut successes, mut total_time) = (0, 0.0);
@@ -555,19 +556,20 @@ fn in_goal(state: &field::WorldState, profile: &field::Profile) -> bool {
 /// Ball collection: a ball (still, or with `moving` rolling slowly at 150-300 mm/s)
 /// somewhere in the attacking half, the robot elsewhere in it; the ball must go into the
 /// empty goal at +x within 15 s.
-pub fn collect(trials: usize, seed: u64, moving: bool) -> ScenarioReport {
-    collect_run(trials, seed, moving, None)
+pub fn collect(trials: usize, seed: u64, moving: bool, gains: &ControlGains) -> ScenarioReport {
+    collect_run(trials, seed, moving, gains, None)
 }
 
 fn collect_run(
     trials: usize,
     seed: u64,
     moving: bool,
+    gains: &ControlGains,
     mut trace: Option<&mut Trace>,
 ) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
     let f = profile.field;
-    let gains = ControlGains::default();
+    let gains = *gains;
     let params = skills::BallHandlingParams::default();
     let bodies = skills::Bodies {
         robot_half_length: RobotFrame::Base.length() / 2.0,
@@ -664,14 +666,19 @@ fn collect_run(
 /// Ball interception: the robot stands before the +x goal, the ball is rolled at 500-900
 /// mm/s across the robot's line to the goal; it must be met and redirected into the
 /// goal within 6 s.
-pub fn intercept(trials: usize, seed: u64) -> ScenarioReport {
-    intercept_run(trials, seed, None)
+pub fn intercept(trials: usize, seed: u64, gains: &ControlGains) -> ScenarioReport {
+    intercept_run(trials, seed, gains, None)
 }
 
-fn intercept_run(trials: usize, seed: u64, mut trace: Option<&mut Trace>) -> ScenarioReport {
+fn intercept_run(
+    trials: usize,
+    seed: u64,
+    gains: &ControlGains,
+    mut trace: Option<&mut Trace>,
+) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
     let f = profile.field;
-    let gains = ControlGains::default();
+    let gains = *gains;
     let params = skills::BallHandlingParams::default();
     let bodies = skills::Bodies {
         robot_half_length: RobotFrame::Base.length() / 2.0,
