@@ -547,6 +547,50 @@ fn unstuck(
     }
 }
 
+/// The sizes ball handling needs, for a robot on the base frame.
+fn base_bodies(profile: &field::Profile) -> skills::Bodies {
+    skills::Bodies {
+        robot_half_length: RobotFrame::Base.length() / 2.0,
+        robot_radius: RobotFrame::Base.bounding_radius(),
+        ball_radius: profile.ball.radius(),
+    }
+}
+
+/// Plays blue robot 0 for up to `seconds`, asking `decide` what to do with the ball each
+/// frame (given the state and the shot's target), with unsticking underneath; returns when
+/// the ball went into the +x goal, if it did.
+fn play_for_goal(
+    sim: &mut Simulator,
+    seconds: f64,
+    gains: &ControlGains,
+    mut trace: Option<&mut Trace>,
+    mut decide: impl FnMut(&field::WorldState, Vec2) -> skills::BallAction,
+) -> Option<f64> {
+    let profile = *sim.profile();
+    let me = RobotId::new(TeamColor::Blue, 0);
+    let mut unsticker = skills::Unsticker::default();
+    for frame in 0..(seconds * profile.camera_rate) as usize {
+        let t = frame as f64 / profile.camera_rate;
+        let state = sim.state();
+        let target = shot_target(&state, &profile);
+        if let Some(trace) = trace.as_deref_mut() {
+            trace.record(&state);
+            trace.target = Some(target);
+        }
+        if in_goal(&state, &profile) {
+            return Some(t);
+        }
+        let robot = state.robots[0];
+        let command = act(&robot.pose, decide(&state, target), gains, &profile.robot);
+        let _ = sim.command(
+            me,
+            unstuck(command, &mut unsticker, t, &robot, &profile, gains),
+        );
+        sim.step_frame();
+    }
+    None
+}
+
 fn in_goal(state: &field::WorldState, profile: &field::Profile) -> bool {
     let f = profile.field;
     let b = state.ball.position;
@@ -571,11 +615,7 @@ fn collect_run(
     let f = profile.field;
     let gains = *gains;
     let params = skills::BallHandlingParams::default();
-    let bodies = skills::Bodies {
-        robot_half_length: RobotFrame::Base.length() / 2.0,
-        robot_radius: RobotFrame::Base.bounding_radius(),
-        ball_radius: profile.ball.radius(),
-    };
+    let bodies = base_bodies(&profile);
     let me = RobotId::new(TeamColor::Blue, 0);
     let (mut successes, mut total_time) = (0, 0.0);
     for trial in 0..trials {
@@ -611,42 +651,23 @@ fn collect_run(
                 (rng.random::<f64>() - 0.5) * std::f64::consts::TAU,
             ),
         );
-        let mut scored = None;
-        let mut unsticker = skills::Unsticker::default();
-        for frame in 0..(15.0 * profile.camera_rate) as usize {
-            let state = sim.state();
-            if let Some(t) = trace.as_deref_mut() {
-                t.record(&state);
-                t.target = Some(shot_target(&state, &profile));
-            }
-            if in_goal(&state, &profile) {
-                scored = Some(frame as f64 / profile.camera_rate);
-                break;
-            }
-            let pose = state.robots[0].pose;
-            let action = skills::collect(
-                &pose,
-                &ball_estimate(&state, &profile),
-                shot_target(&state, &profile),
-                &bodies,
-                &f,
-                &params,
-            );
-            let command = act(&pose, action, &gains, &profile.robot);
-            let t = frame as f64 / profile.camera_rate;
-            let _ = sim.command(
-                me,
-                unstuck(
-                    command,
-                    &mut unsticker,
-                    t,
-                    &state.robots[0],
-                    &profile,
-                    &gains,
-                ),
-            );
-            sim.step_frame();
-        }
+        let scored = play_for_goal(
+            &mut sim,
+            15.0,
+            &gains,
+            trace.as_deref_mut(),
+            |state, target| {
+                let pose = state.robots[0].pose;
+                skills::collect(
+                    &pose,
+                    &ball_estimate(state, &profile),
+                    target,
+                    &bodies,
+                    &f,
+                    &params,
+                )
+            },
+        );
         if let Some(t) = scored {
             successes += 1;
             total_time += t;
@@ -680,11 +701,7 @@ fn intercept_run(
     let f = profile.field;
     let gains = *gains;
     let params = skills::BallHandlingParams::default();
-    let bodies = skills::Bodies {
-        robot_half_length: RobotFrame::Base.length() / 2.0,
-        robot_radius: RobotFrame::Base.bounding_radius(),
-        ball_radius: profile.ball.radius(),
-    };
+    let bodies = base_bodies(&profile);
     let me = RobotId::new(TeamColor::Blue, 0);
     let goal = f.goal_center(1.0);
     let (mut successes, mut total_time, mut intercepted) = (0, 0.0, 0);
@@ -716,45 +733,28 @@ fn intercept_run(
         );
         sim.place_ball(start, (crossing - start).normalize() * speed);
         let _ = sim.place_robot(me, Pose::new(robot.x, robot.y, line.y.atan2(line.x)));
-        let (mut scored, mut used_intercept) = (None, false);
-        let mut unsticker = skills::Unsticker::default();
-        for frame in 0..(6.0 * profile.camera_rate) as usize {
-            let state = sim.state();
-            if let Some(t) = trace.as_deref_mut() {
-                t.record(&state);
-                t.target = Some(shot_target(&state, &profile));
-            }
-            if in_goal(&state, &profile) {
-                scored = Some(frame as f64 / profile.camera_rate);
-                break;
-            }
-            let pose = state.robots[0].pose;
-            let ball = ball_estimate(&state, &profile);
-            let action = skills::handle_ball(
-                &pose,
-                &ball,
-                shot_target(&state, &profile),
-                &bodies,
-                profile.robot.top_speed,
-                &f,
-                &params,
-            );
-            used_intercept |= matches!(action, skills::BallAction::GoToAt(..));
-            let command = act(&pose, action, &gains, &profile.robot);
-            let t = frame as f64 / profile.camera_rate;
-            let _ = sim.command(
-                me,
-                unstuck(
-                    command,
-                    &mut unsticker,
-                    t,
-                    &state.robots[0],
-                    &profile,
-                    &gains,
-                ),
-            );
-            sim.step_frame();
-        }
+        let mut used_intercept = false;
+        let scored = play_for_goal(
+            &mut sim,
+            6.0,
+            &gains,
+            trace.as_deref_mut(),
+            |state, target| {
+                let pose = state.robots[0].pose;
+                let ball = ball_estimate(state, &profile);
+                let action = skills::handle_ball(
+                    &pose,
+                    &ball,
+                    target,
+                    &bodies,
+                    profile.robot.top_speed,
+                    &f,
+                    &params,
+                );
+                used_intercept |= matches!(action, skills::BallAction::GoToAt(..));
+                action
+            },
+        );
         intercepted += usize::from(used_intercept);
         if let Some(t) = scored {
             successes += 1;
