@@ -6,11 +6,13 @@
 //!
 //! # Layout
 //!
+//! - [`evaluation`]: the obstruction-free index, and the value of passes and shots.
 //! - [`idle`]: robots that stay where they are.
 //! - [`chaser`]: every robot drives at the ball and pushes it towards the opponent goal,
 //!   the "chaos" baseline of the paper's section 4.2.
 
 pub mod chaser;
+pub mod evaluation;
 pub mod idle;
 
 use field::{Pose, Profile, RobotCommand, RobotFrame};

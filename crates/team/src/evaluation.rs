@@ -1,0 +1,143 @@
+//! Run-time evaluation of collaborative opportunities (paper section 4.2): the
+//! obstruction-free index of a line segment, and the value of a pass or a shot.
+//!
+//! The paper's algorithm, for a segment `l` whose origin is the end where the ball will
+//! be kicked:
+//!
+//! 1. obstruction-free-index = 1.
+//! 2. For each opponent O: compute the distance x from O to l and the distance y along l
+//!    to l's origin; opponents farther than min-dist from l are not considered; y is never
+//!    taken as larger than max-denominator; if x < min-dist and x < y,
+//!    obstruction-free-index *= x / MIN(max-denominator, y).
+//! 3. Return obstruction-free-index.
+//!
+//! A pass is worth the product of the indices of its two segments (ball to receiver,
+//! receiver to goal), a shot the index of its one segment.
+
+use field::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// The constants of the evaluation (part of the locker-room agreement).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EvaluationParams {
+    /// Opponents farther than this from a segment do not obstruct it, mm.
+    pub min_dist: f64,
+    /// Distances along the segment beyond this count as this, mm.
+    pub max_denominator: f64,
+}
+
+impl Default for EvaluationParams {
+    fn default() -> Self {
+        EvaluationParams {
+            min_dist: 300.0,
+            max_denominator: 800.0,
+        }
+    }
+}
+
+/// The paper's obstruction-free index of the segment from `origin` (where the ball is
+/// kicked) to `end`, given the `opponents`' positions.
+pub fn obstruction_free_index(
+    origin: Vec2,
+    end: Vec2,
+    opponents: &[Vec2],
+    params: &EvaluationParams,
+) -> f64 {
+    let segment = end - origin;
+    let length = segment.norm();
+    let mut index = 1.0;
+    for o in opponents {
+        // x: distance from the opponent to the segment; y: distance along it from the origin.
+        let (x, y) = if length < 1e-9 {
+            ((o - origin).norm(), 0.0)
+        } else {
+            let dir = segment / length;
+            let along = (o - origin).dot(&dir).clamp(0.0, length);
+            ((o - (origin + dir * along)).norm(), along)
+        };
+        if x < params.min_dist && x < y {
+            index *= x / params.max_denominator.min(y);
+        }
+    }
+    index
+}
+
+/// The value of passing from `ball` to `receiver` who then shoots at `goal`.
+pub fn pass_value(
+    ball: Vec2,
+    receiver: Vec2,
+    goal: Vec2,
+    opponents: &[Vec2],
+    params: &EvaluationParams,
+) -> f64 {
+    obstruction_free_index(ball, receiver, opponents, params)
+        * obstruction_free_index(receiver, goal, opponents, params)
+}
+
+/// The value of shooting from `ball` at `goal`.
+pub fn shot_value(ball: Vec2, goal: Vec2, opponents: &[Vec2], params: &EvaluationParams) -> f64 {
+    obstruction_free_index(ball, goal, opponents, params)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const P: EvaluationParams = EvaluationParams {
+        min_dist: 300.0,
+        max_denominator: 800.0,
+    };
+
+    fn ofi(opponents: &[Vec2]) -> f64 {
+        obstruction_free_index(Vec2::new(0.0, 0.0), Vec2::new(2000.0, 0.0), opponents, &P)
+    }
+
+    #[test]
+    fn a_free_segment_has_index_one() {
+        assert_eq!(ofi(&[]), 1.0);
+        // Farther than min-dist from the segment: not considered.
+        assert_eq!(ofi(&[Vec2::new(500.0, 300.0)]), 1.0);
+        assert_eq!(ofi(&[Vec2::new(500.0, -301.0)]), 1.0);
+    }
+
+    #[test]
+    fn an_opponent_near_the_line_discounts_by_x_over_y() {
+        // x = 100, y = 500: 100 / 500.
+        assert!((ofi(&[Vec2::new(500.0, 100.0)]) - 0.2).abs() < 1e-12);
+        // Two opponents multiply: (100 / 500) * (150 / 600).
+        let two = ofi(&[Vec2::new(500.0, 100.0), Vec2::new(600.0, -150.0)]);
+        assert!((two - 0.2 * 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn distances_along_the_line_are_capped_at_max_denominator() {
+        // y = 1500 counts as 800: 200 / 800, not 200 / 1500.
+        assert!((ofi(&[Vec2::new(1500.0, 200.0)]) - 0.25).abs() < 1e-12);
+        // Beyond the segment's end, y is the segment's length (capped too).
+        assert!((ofi(&[Vec2::new(2100.0, 0.0)]) - 100.0 / 800.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_opponent_nearer_the_line_than_along_it_only_counts_when_x_is_below_y() {
+        // Close to the kicker: x = 120 > y = 80, so it does not count (it is beside the
+        // kicker, not in the way of the ball).
+        assert_eq!(ofi(&[Vec2::new(80.0, 120.0)]), 1.0);
+        // x = 80 < y = 120: counts, 80 / 120.
+        assert!((ofi(&[Vec2::new(120.0, 80.0)]) - 80.0 / 120.0).abs() < 1e-12);
+        // Behind the kicker: y = 0, never counts.
+        assert_eq!(ofi(&[Vec2::new(-50.0, 10.0)]), 1.0);
+    }
+
+    #[test]
+    fn a_pass_is_worth_the_product_of_its_two_segments() {
+        let ball = Vec2::new(0.0, 0.0);
+        let receiver = Vec2::new(1000.0, 0.0);
+        let goal = Vec2::new(1000.0, 1000.0);
+        // One opponent on the pass, one on the receiver's shot.
+        let opponents = [Vec2::new(500.0, 100.0), Vec2::new(1050.0, 500.0)];
+        let expected = (100.0 / 500.0) * (50.0 / 500.0);
+        assert!((pass_value(ball, receiver, goal, &opponents, &P) - expected).abs() < 1e-12);
+        assert!((shot_value(ball, goal, &[], &P) - 1.0).abs() < 1e-12);
+    }
+}
