@@ -7,12 +7,14 @@
 //! # Layout
 //!
 //! - [`evaluation`]: the obstruction-free index, and the value of passes and shots.
+//! - [`goalkeeper`]: the goalkeeper's place on its line, ahead of a shot.
 //! - [`idle`]: robots that stay where they are.
 //! - [`chaser`]: every robot drives at the ball and pushes it towards the opponent goal,
 //!   the "chaos" baseline of the paper's section 4.2.
 
 pub mod chaser;
 pub mod evaluation;
+pub mod goalkeeper;
 pub mod idle;
 
 use field::{Pose, Profile, RobotCommand, RobotFrame};
