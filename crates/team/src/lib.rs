@@ -7,6 +7,7 @@
 //! # Layout
 //!
 //! - [`evaluation`]: the obstruction-free index, and the value of passes and shots.
+//! - [`formation`]: positions, formations and the locker-room agreement (TOML).
 //! - [`goalkeeper`]: the goalkeeper's place on its line, ahead of a shot.
 //! - [`idle`]: robots that stay where they are.
 //! - [`chaser`]: every robot drives at the ball and pushes it towards the opponent goal,
@@ -14,6 +15,7 @@
 
 pub mod chaser;
 pub mod evaluation;
+pub mod formation;
 pub mod goalkeeper;
 pub mod idle;
 

@@ -1,0 +1,284 @@
+//! Positions, formations and the locker-room agreement (paper section 4.2).
+//!
+//! A *position* is a flexible region with a home point, a class (goalkeeper, defender,
+//! midfielder, forward) and the positions it considers as pass receivers. A *formation*
+//! is a named set of positions; positions may be shared between formations. The
+//! *locker-room agreement* is everything the robots agree on before the match, so that
+//! independent brains act together without negotiating: the positions, the formations,
+//! the conditions for switching formation and the evaluation constants. It is one TOML
+//! file, shipped with the binary (`cmunited97.toml`) and replaceable.
+
+use crate::evaluation::EvaluationParams;
+use field::Vec2;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PositionClass {
+    Goalkeeper,
+    Defender,
+    Midfielder,
+    Forward,
+}
+
+/// One position, for a team attacking +x.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Position {
+    pub class: PositionClass,
+    pub home: [f64; 2],
+    /// Where the player playing this position goes for the ball: [x_min, y_min, x_max, y_max].
+    pub region: [f64; 4],
+    /// Positions this one considers passing to.
+    #[serde(default)]
+    pub passes_to: Vec<String>,
+}
+
+impl Position {
+    pub fn home(&self) -> Vec2 {
+        Vec2::new(self.home[0], self.home[1])
+    }
+
+    /// True when `p` (attacking +x) lies in this position's region.
+    pub fn contains(&self, p: Vec2) -> bool {
+        let [x0, y0, x1, y1] = self.region;
+        (x0..=x1).contains(&p.x) && (y0..=y1).contains(&p.y)
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Formation {
+    /// In robot order: robot 0 plays the first (the goalkeeper), and so on.
+    pub positions: Vec<String>,
+}
+
+/// A rule for switching formation: all its conditions must hold.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SwitchRule {
+    #[serde(default)]
+    pub when_goal_difference_at_most: Option<i32>,
+    #[serde(default)]
+    pub when_goal_difference_at_least: Option<i32>,
+    #[serde(default)]
+    pub when_time_left_at_most_s: Option<f64>,
+    pub formation: String,
+}
+
+impl SwitchRule {
+    fn holds(&self, goal_difference: i32, time_left: f64) -> bool {
+        self.when_goal_difference_at_most
+            .is_none_or(|m| goal_difference <= m)
+            && self
+                .when_goal_difference_at_least
+                .is_none_or(|m| goal_difference >= m)
+            && self.when_time_left_at_most_s.is_none_or(|m| time_left <= m)
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Evaluation {
+    pub min_dist: f64,
+    pub max_denominator: f64,
+    pub pass_bias: f64,
+}
+
+impl Evaluation {
+    pub fn params(&self) -> EvaluationParams {
+        EvaluationParams {
+            min_dist: self.min_dist,
+            max_denominator: self.max_denominator,
+        }
+    }
+}
+
+/// Everything the team agreed on before the match.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LockerRoom {
+    pub default_formation: String,
+    pub evaluation: Evaluation,
+    pub positions: BTreeMap<String, Position>,
+    pub formations: BTreeMap<String, Formation>,
+    #[serde(default)]
+    pub switch: Vec<SwitchRule>,
+}
+
+/// A locker-room file that cannot be used: the key and the reason.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{key}: {reason}")]
+pub struct AgreementError {
+    pub key: String,
+    pub reason: String,
+}
+
+/// The agreement shipped with robosoccer.
+pub const CMUNITED97: &str = include_str!("../cmunited97.toml");
+
+impl LockerRoom {
+    /// The agreement shipped with robosoccer.
+    pub fn cmunited97() -> LockerRoom {
+        // The shipped file is checked by the tests; it cannot fail to parse.
+        LockerRoom::parse(CMUNITED97, 5)
+            .unwrap_or_else(|e| panic!("the shipped agreement is invalid: {e}"))
+    }
+
+    /// Parses and checks an agreement for teams of `robots` robots.
+    pub fn parse(text: &str, robots: usize) -> Result<LockerRoom, AgreementError> {
+        let agreement: LockerRoom = toml::from_str(text).map_err(|e| AgreementError {
+            key: e
+                .span()
+                .map(|s| format!("at byte {}", s.start))
+                .unwrap_or_else(|| "file".into()),
+            reason: e.message().to_string(),
+        })?;
+        agreement.check(robots)?;
+        Ok(agreement)
+    }
+
+    fn check(&self, robots: usize) -> Result<(), AgreementError> {
+        let err = |key: String, reason: String| Err(AgreementError { key, reason });
+        if !self.formations.contains_key(&self.default_formation) {
+            return err(
+                "default_formation".into(),
+                format!("no formation '{}'", self.default_formation),
+            );
+        }
+        for (name, p) in &self.positions {
+            let [x0, y0, x1, y1] = p.region;
+            if x0 > x1 || y0 > y1 {
+                return err(format!("positions.{name}.region"), "min above max".into());
+            }
+            for r in &p.passes_to {
+                if !self.positions.contains_key(r) {
+                    return err(
+                        format!("positions.{name}.passes_to"),
+                        format!("no position '{r}'"),
+                    );
+                }
+            }
+        }
+        for (name, f) in &self.formations {
+            if f.positions.len() != robots {
+                return err(
+                    format!("formations.{name}.positions"),
+                    format!("{} positions for {robots} robots", f.positions.len()),
+                );
+            }
+            for p in &f.positions {
+                if !self.positions.contains_key(p) {
+                    return err(
+                        format!("formations.{name}.positions"),
+                        format!("no position '{p}'"),
+                    );
+                }
+            }
+            // The goalkeeper has its own frame and software: exactly one, robot 0.
+            let keepers: Vec<usize> = f
+                .positions
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| self.positions[*p].class == PositionClass::Goalkeeper)
+                .map(|(i, _)| i)
+                .collect();
+            if keepers != [0] {
+                return err(
+                    format!("formations.{name}.positions"),
+                    "the goalkeeper must be the first, and the only one".into(),
+                );
+            }
+        }
+        for (i, rule) in self.switch.iter().enumerate() {
+            if !self.formations.contains_key(&rule.formation) {
+                return err(
+                    format!("switch[{i}].formation"),
+                    format!("no formation '{}'", rule.formation),
+                );
+            }
+        }
+        if !(self.evaluation.min_dist > 0.0 && self.evaluation.max_denominator > 0.0) {
+            return err(
+                "evaluation".into(),
+                "min_dist and max_denominator must be positive".into(),
+            );
+        }
+        Ok(())
+    }
+
+    /// The formation to play with `goal_difference` (ours minus theirs) and `time_left`.
+    pub fn formation_for(&self, goal_difference: i32, time_left: f64) -> &str {
+        self.switch
+            .iter()
+            .find(|r| r.holds(goal_difference, time_left))
+            .map(|r| r.formation.as_str())
+            .unwrap_or(&self.default_formation)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_agreement_parses_and_has_the_papers_two_formations() {
+        let a = LockerRoom::cmunited97();
+        let balanced: Vec<PositionClass> = a.formations["balanced"]
+            .positions
+            .iter()
+            .map(|p| a.positions[p].class)
+            .collect();
+        use PositionClass::*;
+        assert_eq!(
+            balanced,
+            [Goalkeeper, Defender, Midfielder, Forward, Forward]
+        );
+        let defensive: Vec<PositionClass> = a.formations["defensive"]
+            .positions
+            .iter()
+            .map(|p| a.positions[p].class)
+            .collect();
+        assert_eq!(
+            defensive,
+            [Goalkeeper, Defender, Defender, Forward, Forward]
+        );
+        // Shared positions.
+        assert!(a.formations["defensive"]
+            .positions
+            .contains(&"left-forward".to_string()));
+        assert!(a.formations["balanced"]
+            .positions
+            .contains(&"left-forward".to_string()));
+    }
+
+    #[test]
+    fn formations_switch_on_score_and_time() {
+        let a = LockerRoom::cmunited97();
+        assert_eq!(a.formation_for(0, 500.0), "balanced");
+        assert_eq!(a.formation_for(2, 500.0), "defensive");
+        assert_eq!(a.formation_for(-1, 60.0), "balanced");
+    }
+
+    #[test]
+    fn invalid_agreements_name_the_key_and_the_reason() {
+        let bad_name = CMUNITED97.replace(
+            "default_formation = \"balanced\"",
+            "default_formation = \"wm\"",
+        );
+        let e = LockerRoom::parse(&bad_name, 5).unwrap_err();
+        assert_eq!(e.key, "default_formation");
+        let two_keepers = CMUNITED97.replace(
+            "positions = [\"goalkeeper\", \"defender\", \"midfielder\", \"left-forward\", \"right-forward\"]",
+            "positions = [\"goalkeeper\", \"goalkeeper\", \"midfielder\", \"left-forward\", \"right-forward\"]",
+        );
+        let e = LockerRoom::parse(&two_keepers, 5).unwrap_err();
+        assert_eq!(e.key, "formations.balanced.positions");
+        let unknown = CMUNITED97.replace("pass_bias = 0.5", "pass_bias = 0.5\nshoot_always = true");
+        let e = LockerRoom::parse(&unknown, 5).unwrap_err();
+        assert!(e.reason.contains("shoot_always"), "{e}");
+        let e = LockerRoom::parse(CMUNITED97, 6).unwrap_err();
+        assert!(e.reason.contains("for 6 robots"), "{e}");
+    }
+}
