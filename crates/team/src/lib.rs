@@ -10,6 +10,7 @@
 //! - [`formation`]: positions, formations and the locker-room agreement (TOML).
 //! - [`goalkeeper`]: the goalkeeper's place on its line, ahead of a shot.
 //! - [`idle`]: robots that stay where they are.
+//! - [`roles`]: which robot plays which position, and the paper's position switching.
 //! - [`chaser`]: every robot drives at the ball and pushes it towards the opponent goal,
 //!   the "chaos" baseline of the paper's section 4.2.
 
@@ -18,6 +19,7 @@ pub mod evaluation;
 pub mod formation;
 pub mod goalkeeper;
 pub mod idle;
+pub mod roles;
 
 use field::{Pose, Profile, RobotCommand, RobotFrame};
 use tracking::WorldModel;
