@@ -10,6 +10,7 @@
 //! - [`formation`]: positions, formations and the locker-room agreement (TOML).
 //! - [`goalkeeper`]: the goalkeeper's place on its line, ahead of a shot.
 //! - [`idle`]: robots that stay where they are.
+//! - [`modes`]: the active, auxiliary and inactive modes, with hysteresis.
 //! - [`roles`]: which robot plays which position, and the paper's position switching.
 //! - [`chaser`]: every robot drives at the ball and pushes it towards the opponent goal,
 //!   the "chaos" baseline of the paper's section 4.2.
@@ -19,6 +20,7 @@ pub mod evaluation;
 pub mod formation;
 pub mod goalkeeper;
 pub mod idle;
+pub mod modes;
 pub mod roles;
 
 use field::{Pose, Profile, RobotCommand, RobotFrame};
