@@ -141,3 +141,70 @@ mod tests {
         assert!((shot_value(ball, goal, &[], &P) - 1.0).abs() < 1e-12);
     }
 }
+
+/// What the active robot does with the ball.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kick {
+    Shot { value: f64 },
+    Pass { to: usize, value: f64 },
+}
+
+/// The paper's choice: the pass or shot of maximum value. `receivers` are the teammates
+/// (robot number, position) playing positions the kicker considers passing to; each
+/// pass's value is multiplied by `1 + pass_bias * d`, d being how much nearer the goal
+/// (in metres) the receiver is than the ball.
+pub fn choose_kick(
+    ball: Vec2,
+    goal: Vec2,
+    receivers: &[(usize, Vec2)],
+    opponents: &[Vec2],
+    params: &EvaluationParams,
+    pass_bias: f64,
+) -> Kick {
+    let mut best = Kick::Shot {
+        value: shot_value(ball, goal, opponents, params),
+    };
+    for &(to, at) in receivers {
+        let nearer = ((ball - goal).norm() - (at - goal).norm()) / 1000.0;
+        let value =
+            pass_value(ball, at, goal, opponents, params) * (1.0 + pass_bias * nearer).max(0.0);
+        let best_value = match best {
+            Kick::Shot { value } | Kick::Pass { value, .. } => value,
+        };
+        if value > best_value {
+            best = Kick::Pass { to, value };
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod choice_tests {
+    use super::*;
+
+    const P: EvaluationParams = EvaluationParams {
+        min_dist: 300.0,
+        max_denominator: 800.0,
+    };
+
+    #[test]
+    fn a_free_shot_beats_a_pass_and_a_blocked_one_does_not() {
+        let ball = Vec2::new(0.0, 0.0);
+        let goal = Vec2::new(1370.0, 0.0);
+        let receiver = [(3usize, Vec2::new(700.0, 500.0))];
+        // Nobody in the way: shoot (a pass can only tie at best, before the bias).
+        assert!(matches!(
+            choose_kick(ball, goal, &receiver, &[], &P, 0.0),
+            Kick::Shot { .. }
+        ));
+        // A defender on the shot's line, none on the pass: pass to robot 3.
+        let defender = [Vec2::new(900.0, 30.0)];
+        match choose_kick(ball, goal, &receiver, &defender, &P, 0.0) {
+            Kick::Pass { to, value } => {
+                assert_eq!(to, 3);
+                assert!(value > shot_value(ball, goal, &defender, &P));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}
