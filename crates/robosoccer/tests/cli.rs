@@ -151,3 +151,13 @@ fn bad_input_is_refused_with_one_clear_line() {
     assert_refused(&["match", "--frobnicate"], &["--frobnicate"]);
     assert_refused(&["kickabout"], &["kickabout"]);
 }
+
+#[test]
+fn the_first_cmunited_team_beats_idle_without_conceding() {
+    let report = json_match(&["--home", "cmunited", "--away", "idle", "--seed", "1"]);
+    let (home, away) = (
+        report["score"]["home"].as_u64().unwrap(),
+        report["score"]["away"].as_u64().unwrap(),
+    );
+    assert!(home >= 3 && away == 0, "{home} - {away}");
+}

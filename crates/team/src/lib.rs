@@ -12,10 +12,12 @@
 //! - [`idle`]: robots that stay where they are.
 //! - [`modes`]: the active, auxiliary and inactive modes, with hysteresis.
 //! - [`roles`]: which robot plays which position, and the paper's position switching.
+//! - [`cmunited`]: the CMUnited-97 team, from the building blocks below.
 //! - [`chaser`]: every robot drives at the ball and pushes it towards the opponent goal,
 //!   the "chaos" baseline of the paper's section 4.2.
 
 pub mod chaser;
+pub mod cmunited;
 pub mod evaluation;
 pub mod formation;
 pub mod goalkeeper;
@@ -51,10 +53,10 @@ pub trait Team: Send + Sync {
 }
 
 /// The names `team_by_name` knows.
-pub const TEAM_NAMES: [&str; 2] = ["idle", "chaser"];
+pub const TEAM_NAMES: [&str; 3] = ["idle", "chaser", "cmunited"];
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown team '{0}' (valid: idle, chaser)")]
+#[error("unknown team '{0}' (valid: idle, chaser, cmunited)")]
 pub struct UnknownTeam(pub String);
 
 /// The team called `name`.
@@ -62,6 +64,7 @@ pub fn team_by_name(name: &str) -> Result<Box<dyn Team>, UnknownTeam> {
     match name {
         "idle" => Ok(Box::new(idle::Idle)),
         "chaser" => Ok(Box::new(chaser::Chaser)),
+        "cmunited" => Ok(Box::new(cmunited::Cmunited::default())),
         other => Err(UnknownTeam(other.to_string())),
     }
 }
