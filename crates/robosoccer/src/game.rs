@@ -6,10 +6,10 @@ use field::{DetectionFrame, FieldProfile, Pose, Profile, RobotCommand, RobotId, 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
-use sim::{perception, DetectionNoise, MatchEvent, Referee, SimConfig, Simulator};
+use sim::{perception, DetectionNoise, MatchEvent, MatchEventKind, Referee, SimConfig, Simulator};
 use std::time::{Duration, Instant};
-use team::{team_by_name, Brain, Team, UnknownTeam};
-use tracking::{Association, IdentityAudit, Tracker, TrackerConfig, WorldModel};
+use team::{team_by_name, Brain, Team, TeamEvent, TeamOptions, UnknownTeam};
+use tracking::{Association, IdentityAudit, Situation, Tracker, TrackerConfig, WorldModel};
 
 /// What the agents perceive the world through.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -51,6 +51,8 @@ pub struct MatchConfig {
     pub noise: DetectionNoise,
     /// How the trackers match detections to robots (`detections` perception).
     pub association: Association,
+    /// How each team is built (ideas switched off, agreement): home, away.
+    pub teams: [TeamOptions; 2],
 }
 
 impl Default for MatchConfig {
@@ -66,6 +68,7 @@ impl Default for MatchConfig {
             sim: SimConfig::default(),
             noise: DetectionNoise::default(),
             association: Association::Gated,
+            teams: Default::default(),
         }
     }
 }
@@ -112,7 +115,10 @@ impl Match {
         if config.perception == Perception::Camera && config.field != FieldProfile::Robocup97 {
             return Err(MatchError::CameraField(config.field));
         }
-        let teams = [team_by_name(&config.home)?, team_by_name(&config.away)?];
+        let teams = [
+            team_by_name(&config.home, &config.teams[0])?,
+            team_by_name(&config.away, &config.teams[1])?,
+        ];
         let frames = [teams[0].frames(&profile), teams[1].frames(&profile)];
         // Independent streams for physics and perception, both from the one seed.
         let sim = Simulator::new(&profile, [&frames[0], &frames[1]], config.sim, config.seed);
@@ -253,11 +259,36 @@ impl Match {
                 models
             }
         };
+        let mut models = models;
+        for color in TeamColor::BOTH {
+            models[color.index()].situation = Situation {
+                our_goals: self.referee.score(color),
+                their_goals: self.referee.score(color.opponent()),
+                time_left: (self.referee.duration() - state.t).max(0.0),
+            };
+        }
         for color in TeamColor::BOTH {
             let model = &models[color.index()];
             for (number, brain) in self.brains[color.index()].iter_mut().enumerate() {
                 let id = RobotId::new(color, number as u8);
                 let command = brain.decide(model);
+                for event in brain.take_events() {
+                    let kind = match event {
+                        TeamEvent::RoleSwitch { robots, positions } => MatchEventKind::RoleSwitch {
+                            team: color,
+                            robots,
+                            positions,
+                        },
+                        TeamEvent::FormationSwitch { from, to } => {
+                            MatchEventKind::FormationSwitch {
+                                team: color,
+                                from,
+                                to,
+                            }
+                        }
+                    };
+                    self.events.push(MatchEvent { t: state.t, kind });
+                }
                 if self.sim.command(id, command).is_err() {
                     self.refused_commands += 1;
                     let _ = self.sim.command(id, RobotCommand::STOP);

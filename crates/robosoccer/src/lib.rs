@@ -13,6 +13,8 @@
 //!   (`robosoccer vision`).
 //! - [`figures`]: the skills drawn as the paper's Figures 3 to 5 (`robosoccer plot`).
 //! - [`bench`]: whole-pipeline speed figures (`robosoccer bench`).
+//! - [`tournament`]: many seeded matches in parallel, standings with confidence
+//!   intervals, shards and their merging (`robosoccer tournament`).
 
 pub mod bench;
 pub mod camera_io;
@@ -20,6 +22,7 @@ pub mod figures;
 pub mod game;
 pub mod report;
 pub mod scenario;
+pub mod tournament;
 pub mod track;
 
 pub use game::{Match, MatchConfig, MatchError, Perception};

@@ -6,12 +6,14 @@ use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use field::FieldProfile;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use robosoccer::tournament::{self, Shard};
 use robosoccer::{bench, camera_io, scenario, track, Match, MatchConfig, Perception};
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
+use team::{Ablations, LockerRoom, TeamOptions};
 use tracking::{Association, TrackerConfig};
 
 #[derive(Parser)]
@@ -40,6 +42,55 @@ enum Command {
     Scenario(ScenarioArgs),
     /// Draw one trial of a skill as the paper's figures do.
     Plot(PlotArgs),
+    /// Play many seeded matches against one or more opponents, in parallel, and report
+    /// the standings (`tournament merge FILES...` adds up shard reports).
+    Tournament(TournamentArgs),
+}
+
+#[derive(Args)]
+#[command(args_conflicts_with_subcommands = true)]
+struct TournamentArgs {
+    #[command(subcommand)]
+    merge: Option<TournamentCommand>,
+    /// The team under test (plays blue, kicks off).
+    #[arg(long, default_value = "cmunited", value_parser = PossibleValuesParser::new(team::TEAM_NAMES))]
+    home: String,
+    /// Opponents, comma-separated.
+    #[arg(long, default_value = "chaser", value_delimiter = ',', value_parser = PossibleValuesParser::new(team::TEAM_NAMES))]
+    away: Vec<String>,
+    /// Games per opponent.
+    #[arg(long, default_value_t = 100)]
+    games: u64,
+    /// Threads (default: one per core).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Seed of game 0; game g is played with seed S + g.
+    #[arg(long, default_value_t = 1, value_parser = parse_seed)]
+    seed: u64,
+    /// Match length in seconds (default: the profile's, 600).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_duration)]
+    duration: Option<f64>,
+    /// Play only the games g with g % N == I (0 <= I < N).
+    #[arg(long, value_name = "I/N", default_value = "0/1", value_parser = Shard::parse)]
+    shard: Shard,
+    #[command(flatten)]
+    play: PlayArgs,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Subcommand)]
+enum TournamentCommand {
+    /// Add up the JSON reports of shards of one tournament.
+    Merge {
+        /// JSON files written by `tournament --shard I/N --json`.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Print one JSON object instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -185,25 +236,80 @@ struct GameArgs {
     duration: Option<f64>,
 }
 
+/// How a match is played, shared by `match` and `tournament`.
 #[derive(Args)]
-struct MatchArgs {
-    #[command(flatten)]
-    game: GameArgs,
+struct PlayArgs {
     /// Field profile.
     #[arg(long, default_value = "robocup97", value_parser = PossibleValuesParser::new(FieldProfile::NAMES))]
     field: String,
     /// What the agents perceive.
     #[arg(long, value_enum, default_value = "detections")]
     perception: PerceptionArg,
+    /// How the trackers match detections to robots.
+    #[arg(long, default_value = "gated", value_parser = PossibleValuesParser::new(Association::NAMES).try_map(|s| s.parse::<Association>()))]
+    assoc: Association,
+    /// Ideas the home team plays without (cmunited): a comma-separated list of passing,
+    /// prediction, avoidance, role-switching, formation-switching.
+    #[arg(long, value_name = "LIST", default_value = "", value_parser = parse_ablations)]
+    home_without: Ablations,
+    /// Ideas the away team plays without (cmunited), as for --home-without.
+    #[arg(long, value_name = "LIST", default_value = "", value_parser = parse_ablations)]
+    away_without: Ablations,
+    /// A locker-room agreement (TOML) for every cmunited team, instead of the shipped
+    /// one (`crates/team/cmunited97.toml`).
+    #[arg(long, value_name = "FILE")]
+    team_config: Option<PathBuf>,
+}
+
+impl PlayArgs {
+    /// Fills in `config` from these options; the error is one line for the user.
+    fn apply(&self, config: MatchConfig) -> Result<MatchConfig, String> {
+        let field: FieldProfile = self.field.parse().map_err(|e| format!("{e}"))?;
+        let agreement = match &self.team_config {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+                let robots = field.profile().robots_per_team;
+                Some(
+                    LockerRoom::parse(&text, robots)
+                        .map_err(|e| format!("{}: {e}", path.display()))?,
+                )
+            }
+            None => None,
+        };
+        let options = |without: Ablations, name: &str| TeamOptions {
+            without,
+            agreement: agreement.clone().filter(|_| name == "cmunited"),
+        };
+        Ok(MatchConfig {
+            field,
+            perception: self.perception.into(),
+            association: self.assoc,
+            teams: [
+                options(self.home_without, &config.home),
+                options(self.away_without, &config.away),
+            ],
+            ..config
+        })
+    }
+}
+
+fn parse_ablations(s: &str) -> Result<Ablations, String> {
+    Ablations::parse(s).map_err(|e| e.to_string())
+}
+
+#[derive(Args)]
+struct MatchArgs {
+    #[command(flatten)]
+    game: GameArgs,
+    #[command(flatten)]
+    play: PlayArgs,
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     json: bool,
     /// Pace the match to the wall clock.
     #[arg(long)]
     realtime: bool,
-    /// How the trackers match detections to robots.
-    #[arg(long, default_value = "gated", value_parser = PossibleValuesParser::new(Association::NAMES).try_map(|s| s.parse::<Association>()))]
-    assoc: Association,
     /// Write every frame's detections to FILE, one JSON object per line (for
     /// `robosoccer track`; `detections` perception).
     #[arg(long, value_name = "FILE")]
@@ -344,6 +450,7 @@ fn main() -> ExitCode {
     };
     match cli.command {
         Command::Match(args) => play_match(args),
+        Command::Tournament(args) => run_tournament(args),
         Command::Bench(args) => run_bench(args),
         Command::Track(args) => run_track(args),
         Command::Vision(VisionCommand::Render { seed, count, out }) => {
@@ -441,16 +548,15 @@ fn field_profile(name: &str) -> Result<FieldProfile, ExitCode> {
 }
 
 fn play_match(args: MatchArgs) -> ExitCode {
-    let field = match field_profile(&args.field) {
-        Ok(f) => f,
-        Err(code) => return code,
-    };
-    let config = MatchConfig {
-        field,
-        perception: args.perception.into(),
+    let config = match args.play.apply(MatchConfig {
         realtime: args.realtime,
-        association: args.assoc,
         ..args.game.config()
+    }) {
+        Ok(config) => config,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
     };
     if args.detections_out.is_some() && config.perception == Perception::Truth {
         eprintln!("error: --detections-out needs --perception detections or camera");
@@ -515,6 +621,101 @@ fn play_match(args: MatchArgs) -> ExitCode {
         println!("{}", report.summary());
     }
     ExitCode::SUCCESS
+}
+
+fn run_tournament(args: TournamentArgs) -> ExitCode {
+    if let Some(TournamentCommand::Merge { files, json }) = args.merge {
+        return merge_tournaments(&files, json);
+    }
+    let base = MatchConfig {
+        home: args.home.clone(),
+        seed: args.seed,
+        duration: args.duration,
+        ..MatchConfig::default()
+    };
+    let base = match args.play.apply(base) {
+        Ok(config) => config,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let t = tournament::Tournament {
+        base,
+        opponents: args.away.clone(),
+        games: args.games,
+        shard: args.shard,
+    };
+    let total = (0..args.games).filter(|g| args.shard.plays(*g)).count() * args.away.len();
+    let bar = ProgressBar::new(total as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} games, {elapsed} elapsed, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+    {
+        Ok(pool) => pool,
+        Err(e) => {
+            eprintln!(
+                "error: cannot start {} threads: {e}",
+                args.jobs.unwrap_or(0)
+            );
+            return ExitCode::from(2);
+        }
+    };
+    let result = pool.install(|| tournament::play(&t, || bar.inc(1)));
+    bar.finish_and_clear();
+    match result {
+        Ok(report) => {
+            if args.json {
+                println!("{}", report.to_json());
+            } else {
+                println!("{}", report.table());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn merge_tournaments(files: &[PathBuf], json: bool) -> ExitCode {
+    let mut reports = Vec::new();
+    for path in files {
+        let name = path.display().to_string();
+        let text = match std::fs::read_to_string(path) {
+            Ok(text) => text,
+            Err(e) => {
+                eprintln!("error: cannot read {name}: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        match serde_json::from_str::<tournament::TournamentReport>(&text) {
+            Ok(report) => reports.push((name, report)),
+            Err(e) => {
+                eprintln!("error: {name}: not a tournament report: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    match tournament::merge(&reports) {
+        Ok(report) => {
+            if json {
+                println!("{}", report.to_json());
+            } else {
+                println!("{}", report.table());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
 }
 
 fn run_track(args: TrackArgs) -> ExitCode {

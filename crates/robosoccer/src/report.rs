@@ -136,18 +136,23 @@ impl MatchReport {
             TeamColor::Yellow => self.away.as_str(),
         };
         let (mut stuck, mut out_of_play) = (0, 0);
+        let (mut role_switches, mut formation_switches) = ([0u32; 2], [0u32; 2]);
         for event in &self.events {
             match &event.kind {
                 MatchEventKind::Goal {
                     team,
                     scorer,
                     own_goal,
+                    passes_before,
                 } => {
-                    let who = match (scorer, own_goal) {
+                    let mut who = match (scorer, own_goal) {
                         (Some(n), _) => format!("robot {n}"),
                         (None, true) => "own goal".to_string(),
                         (None, false) => "untouched".to_string(),
                     };
+                    if *passes_before > 0 {
+                        let _ = write!(who, " after {passes_before} passes in a row");
+                    }
                     let _ = writeln!(
                         out,
                         "  goal  {:6.1} s  {} ({}), {}",
@@ -158,6 +163,10 @@ impl MatchReport {
                     );
                 }
                 MatchEventKind::StuckBall { .. } => stuck += 1,
+                MatchEventKind::RoleSwitch { team, .. } => role_switches[team.index()] += 1,
+                MatchEventKind::FormationSwitch { team, .. } => {
+                    formation_switches[team.index()] += 1
+                }
                 MatchEventKind::BallOut { .. } => out_of_play += 1,
                 _ => {}
             }
@@ -180,6 +189,16 @@ impl MatchReport {
             "passes completed",
             h.passes_completed.to_string(),
             a.passes_completed.to_string(),
+        );
+        row(
+            "role switches",
+            role_switches[0].to_string(),
+            role_switches[1].to_string(),
+        );
+        row(
+            "formation switches",
+            formation_switches[0].to_string(),
+            formation_switches[1].to_string(),
         );
         row(
             "possession",

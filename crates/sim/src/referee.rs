@@ -26,10 +26,14 @@ pub enum MatchEventKind {
         team: TeamColor,
         scorer: Option<u8>,
         own_goal: bool,
+        /// Completed passes of `team` in a row just before the goal, with no opponent
+        /// touch and no restart between (3 for the paper's "4-way passing play").
+        passes_before: u32,
     },
     /// A touch by `from` followed by the next touch by its teammate `to`, with no
-    /// opponent touch between. `distance_mm` is how far the ball was between the two
-    /// touches began.
+    /// opponent touch between, the ball having travelled at least
+    /// [`MIN_PASS_DISTANCE`] (robots bumping the ball to each other are no pass).
+    /// `distance_mm` is how far the ball was between the two touches began.
     Pass {
         team: TeamColor,
         from: u8,
@@ -52,7 +56,23 @@ pub enum MatchEventKind {
         y: f64,
     },
     HalfTime,
+    /// A team decision: robot `robots[0]` now plays `positions[0]`, `robots[1]` plays
+    /// `positions[1]` (the paper's position switching).
+    RoleSwitch {
+        team: TeamColor,
+        robots: [u8; 2],
+        positions: [String; 2],
+    },
+    /// A team decision: the formation changed, by the score and the time left.
+    FormationSwitch {
+        team: TeamColor,
+        from: String,
+        to: String,
+    },
 }
+
+/// How far the ball must travel between two teammates' touches to make a pass, mm.
+pub const MIN_PASS_DISTANCE: f64 = 200.0;
 
 /// Per-team figures for the match report.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -79,6 +99,8 @@ pub struct Referee {
     last_touch: Option<Touch>,
     /// Each team's last touch since the last restart.
     last_team_touch: [Option<Touch>; 2],
+    /// Completed passes in a row of each team since the last opponent touch or restart.
+    passes_in_a_row: [u32; 2],
     stuck_anchor: Vec2,
     stuck_since: f64,
     last_t: f64,
@@ -98,6 +120,7 @@ impl Referee {
             kickoff,
             last_touch: None,
             last_team_touch: [None, None],
+            passes_in_a_row: [0, 0],
             stuck_anchor: Vec2::zeros(),
             stuck_since: 0.0,
             last_t: 0.0,
@@ -212,6 +235,7 @@ impl Referee {
                     team,
                     scorer,
                     own_goal,
+                    passes_before: self.passes_in_a_row[team.index()],
                 },
             });
             events.push(self.kick_off(sim, team.opponent()));
@@ -276,7 +300,14 @@ impl Referee {
         let team = touch.robot.team;
         self.stats[team.index()].touches += 1;
         if let Some(last) = &self.last_touch {
-            if last.robot.team == team && last.robot != touch.robot {
+            if last.robot.team != team {
+                self.passes_in_a_row = [0, 0];
+            }
+            if last.robot.team == team
+                && last.robot != touch.robot
+                && (touch.ball - last.ball).norm() >= MIN_PASS_DISTANCE
+            {
+                self.passes_in_a_row[team.index()] += 1;
                 self.stats[team.index()].passes_completed += 1;
                 events.push(MatchEvent {
                     t: touch.t,
@@ -329,6 +360,7 @@ impl Referee {
         self.stuck_since = t;
         self.last_touch = None;
         self.last_team_touch = [None, None];
+        self.passes_in_a_row = [0, 0];
         self.resets += 1;
     }
 

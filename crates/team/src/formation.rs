@@ -9,8 +9,10 @@
 //! file, shipped with the binary (`cmunited97.toml`) and replaceable.
 
 use crate::evaluation::EvaluationParams;
+use crate::goalkeeper::GoalkeeperParams;
 use field::Vec2;
 use serde::{Deserialize, Serialize};
+use skills::{AvoidanceParams, BallHandlingParams};
 use std::collections::BTreeMap;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -52,6 +54,49 @@ impl Position {
 pub struct Formation {
     /// In robot order: robot 0 plays the first (the goalkeeper), and so on.
     pub positions: Vec<String>,
+    /// Where the robots stand for a kick-off, in robot order; the positions' home
+    /// points (kept in the own half) when absent.
+    #[serde(default)]
+    pub kickoff: Option<Kickoff>,
+}
+
+/// Kick-off spots of one formation, mm, for a team attacking +x.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Kickoff {
+    pub kicking: Vec<[f64; 2]>,
+    pub receiving: Vec<[f64; 2]>,
+}
+
+/// The strategy parameters that are not positions or evaluation constants.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Tactics {
+    /// A robot must be this much nearer the ball than the active one to take over, mm.
+    pub mode_hysteresis: f64,
+    /// Added to the distance to the ball of a robot on the wrong side of it, mm.
+    pub wrong_side_penalty: f64,
+    /// How much an inactive robot follows the ball from its home, along x and y (0..1).
+    pub inactive_follow: [f64; 2],
+    /// Within this distance of the ball the active robot stops avoiding obstacles, mm.
+    pub near_ball: f64,
+    /// A pass aims this far ahead of the receiver (towards the goal), mm.
+    pub pass_lead: f64,
+    /// Shots aim at least this far inside the posts, mm.
+    pub shot_post_margin: f64,
+}
+
+impl Default for Tactics {
+    fn default() -> Self {
+        Tactics {
+            mode_hysteresis: 60.0,
+            wrong_side_penalty: 0.0,
+            inactive_follow: [0.25, 0.3],
+            near_ball: 300.0,
+            pass_lead: 150.0,
+            shot_post_margin: 80.0,
+        }
+    }
 }
 
 /// A rule for switching formation: all its conditions must hold.
@@ -105,6 +150,14 @@ pub struct LockerRoom {
     pub formations: BTreeMap<String, Formation>,
     #[serde(default)]
     pub switch: Vec<SwitchRule>,
+    #[serde(default)]
+    pub tactics: Tactics,
+    #[serde(default)]
+    pub goalkeeper: GoalkeeperParams,
+    #[serde(default)]
+    pub ball_handling: BallHandlingParams,
+    #[serde(default)]
+    pub avoidance: AvoidanceParams,
 }
 
 /// A locker-room file that cannot be used: the key and the reason.
@@ -191,6 +244,22 @@ impl LockerRoom {
                 );
             }
         }
+        for (name, f) in &self.formations {
+            if let Some(k) = &f.kickoff {
+                for (side, spots) in [("kicking", &k.kicking), ("receiving", &k.receiving)] {
+                    let key = format!("formations.{name}.kickoff.{side}");
+                    if spots.len() != robots {
+                        return err(key, format!("{} spots for {robots} robots", spots.len()));
+                    }
+                    if spots
+                        .iter()
+                        .any(|p| !(p[0] <= 0.0 && p[0].is_finite() && p[1].is_finite()))
+                    {
+                        return err(key, "every spot must be in the own half (x <= 0)".into());
+                    }
+                }
+            }
+        }
         for (i, rule) in self.switch.iter().enumerate() {
             if !self.formations.contains_key(&rule.formation) {
                 return err(
@@ -206,6 +275,25 @@ impl LockerRoom {
             );
         }
         Ok(())
+    }
+
+    /// Kick-off spots of `formation` (mm, attacking +x, robot order).
+    pub fn kickoff_positions(&self, formation: &str, kicking: bool) -> Vec<Vec2> {
+        let Some(f) = self.formations.get(formation) else {
+            return Vec::new();
+        };
+        match &f.kickoff {
+            Some(k) => {
+                let spots = if kicking { &k.kicking } else { &k.receiving };
+                spots.iter().map(|p| Vec2::new(p[0], p[1])).collect()
+            }
+            None => f
+                .positions
+                .iter()
+                .filter_map(|p| self.positions.get(p))
+                .map(|p| Vec2::new(p.home[0].min(-250.0), p.home[1]))
+                .collect(),
+        }
     }
 
     /// The formation to play with `goal_difference` (ours minus theirs) and `time_left`.

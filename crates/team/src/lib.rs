@@ -6,6 +6,7 @@
 //!
 //! # Layout
 //!
+//! - [`ablation`]: switching one idea of the CMUnited-97 team off.
 //! - [`evaluation`]: the obstruction-free index, and the value of passes and shots.
 //! - [`formation`]: positions, formations and the locker-room agreement (TOML).
 //! - [`goalkeeper`]: the goalkeeper's place on its line, ahead of a shot.
@@ -16,6 +17,7 @@
 //! - [`chaser`]: every robot drives at the ball and pushes it towards the opponent goal,
 //!   the "chaos" baseline of the paper's section 4.2.
 
+pub mod ablation;
 pub mod chaser;
 pub mod cmunited;
 pub mod evaluation;
@@ -25,6 +27,9 @@ pub mod idle;
 pub mod modes;
 pub mod roles;
 
+pub use ablation::{Ablations, Idea};
+pub use formation::LockerRoom;
+
 use field::{Pose, Profile, RobotCommand, RobotFrame};
 use tracking::WorldModel;
 
@@ -32,6 +37,34 @@ use tracking::WorldModel;
 pub trait Brain: Send {
     /// The command for this frame, given the team's world model.
     fn decide(&mut self, world: &WorldModel) -> RobotCommand;
+
+    /// What the brain decided for the team since the last call (role and formation
+    /// switches), for the match report. One brain of a team reports them.
+    fn take_events(&mut self) -> Vec<TeamEvent> {
+        Vec::new()
+    }
+}
+
+/// A team decision the match report shows.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum TeamEvent {
+    /// `robots[0]` now plays `positions[0]` and `robots[1]` plays `positions[1]`.
+    RoleSwitch {
+        robots: [u8; 2],
+        positions: [String; 2],
+    },
+    FormationSwitch {
+        from: String,
+        to: String,
+    },
+}
+
+/// How to build a team: ideas switched off, and a locker-room agreement other than the
+/// shipped one (teams without these ideas refuse them).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TeamOptions {
+    pub without: Ablations,
+    pub agreement: Option<LockerRoom>,
 }
 
 /// A team: how its robots are built, where they stand at kick-off, and their brains.
@@ -56,15 +89,29 @@ pub trait Team: Send + Sync {
 pub const TEAM_NAMES: [&str; 3] = ["idle", "chaser", "cmunited"];
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown team '{0}' (valid: idle, chaser, cmunited)")]
-pub struct UnknownTeam(pub String);
+pub enum UnknownTeam {
+    #[error("unknown team '{0}' (valid: idle, chaser, cmunited)")]
+    Name(String),
+    #[error(
+        "team '{0}' has no ideas to switch off and no locker-room agreement (only cmunited has)"
+    )]
+    NoOptions(String),
+}
 
-/// The team called `name`.
-pub fn team_by_name(name: &str) -> Result<Box<dyn Team>, UnknownTeam> {
+/// The team called `name`, built with `options`.
+pub fn team_by_name(name: &str, options: &TeamOptions) -> Result<Box<dyn Team>, UnknownTeam> {
+    let plain = options.without.is_none() && options.agreement.is_none();
     match name {
+        "idle" | "chaser" if !plain => Err(UnknownTeam::NoOptions(name.to_string())),
         "idle" => Ok(Box::new(idle::Idle)),
         "chaser" => Ok(Box::new(chaser::Chaser)),
-        "cmunited" => Ok(Box::new(cmunited::Cmunited::default())),
-        other => Err(UnknownTeam(other.to_string())),
+        "cmunited" => Ok(Box::new(cmunited::Cmunited::new(
+            options
+                .agreement
+                .clone()
+                .unwrap_or_else(LockerRoom::cmunited97),
+            options.without,
+        ))),
+        other => Err(UnknownTeam::Name(other.to_string())),
     }
 }

@@ -30,4 +30,6 @@ mod world_model;
 pub use audit::IdentityAudit;
 pub use ball_tracker::BallTrackerConfig;
 pub use tracker::{Association, Tracker, TrackerConfig};
-pub use world_model::{lambda_for_deceleration, BallEstimate, RobotEstimate, WorldModel};
+pub use world_model::{
+    lambda_for_deceleration, BallEstimate, RobotEstimate, Situation, WorldModel,
+};

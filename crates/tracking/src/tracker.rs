@@ -16,7 +16,7 @@ use crate::association::{greedy_assign, optimal_assign};
 use crate::ball_tracker::{BallTracker, BallTrackerConfig};
 use crate::confirmation::Confirmation;
 use crate::robot_filter::{MotionNoise, RobotFilter};
-use crate::world_model::{heading_from_motion, BallEstimate, RobotEstimate, WorldModel};
+use crate::world_model::{heading_from_motion, BallEstimate, RobotEstimate, Situation, WorldModel};
 use field::{geometry, DetectionFrame, Field, Pose, Profile, RobotId, TeamColor, Vec2};
 use serde::{Deserialize, Serialize};
 
@@ -467,6 +467,7 @@ impl Tracker {
                 .filter(|r| r.id.team != self.team)
                 .map(estimate)
                 .collect(),
+            situation: Situation::default(),
         }
     }
 }

@@ -143,6 +143,23 @@ pub struct RobotEstimate {
     pub confidence: f64,
 }
 
+/// What the referee says of the match, seen from one team: the score and the time left.
+/// Perception cannot see it; the match (or an SSL referee feed) fills it in.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Situation {
+    pub our_goals: u32,
+    pub their_goals: u32,
+    /// Seconds of play left in the match.
+    pub time_left: f64,
+}
+
+impl Situation {
+    /// Our goals minus theirs.
+    pub fn goal_difference(&self) -> i32 {
+        self.our_goals as i32 - self.their_goals as i32
+    }
+}
+
 /// One team's estimate of the field at one instant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WorldModel {
@@ -155,6 +172,9 @@ pub struct WorldModel {
     /// Our robots, in number order.
     pub ours: Vec<RobotEstimate>,
     pub opponents: Vec<RobotEstimate>,
+    /// Score and time left; zero until the match fills it in.
+    #[serde(default)]
+    pub situation: Situation,
 }
 
 impl WorldModel {
@@ -208,6 +228,7 @@ impl WorldModel {
                 .filter(|r| r.id.team != team)
                 .map(estimate)
                 .collect(),
+            situation: Situation::default(),
         }
     }
 
