@@ -216,3 +216,55 @@ pub fn skills(decisions: usize, seed: u64) -> SkillBench {
         decision_us,
     }
 }
+
+/// The cost of the whole team's decision for one frame.
+#[derive(Debug, Clone, Serialize)]
+pub struct TeamBench {
+    pub team: String,
+    pub frames: usize,
+    /// Microseconds for all five brains of one frame (roles, modes, pass and shot
+    /// evaluation, skills, avoidance).
+    pub frame_us: f64,
+}
+
+/// Times `team`'s five brains deciding `frames` frames of random scenes (seeded), the
+/// scenes seen through exact world models with a moving ball.
+pub fn team(name: &str, frames: usize, seed: u64) -> Result<TeamBench, team::UnknownTeam> {
+    use rand::{RngExt, SeedableRng};
+    let profile = field::FieldProfile::Robocup97.profile();
+    let built = team::team_by_name(name, &team::TeamOptions::default())?;
+    let mut brains: Vec<Box<dyn team::Brain>> = (0..profile.robots_per_team)
+        .map(|n| built.brain(n as u8, &profile))
+        .collect();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let models: Vec<tracking::WorldModel> = (0..256)
+        .map(|_| {
+            let mut state = sim::scenes::random_scene(&profile, &mut rng, 0.0);
+            state.ball.velocity = field::Vec2::new(
+                (rng.random::<f64>() - 0.5) * 1600.0,
+                (rng.random::<f64>() - 0.5) * 1600.0,
+            );
+            tracking::WorldModel::from_truth(&state, &profile, field::TeamColor::Blue, 1.0)
+        })
+        .collect();
+    let period = profile.frame_period();
+    let started = Instant::now();
+    let mut sink = 0.0;
+    for k in 0..frames {
+        let mut model = models[k % models.len()].clone();
+        model.t = k as f64 * period;
+        for brain in &mut brains {
+            sink += brain
+                .decide(&model)
+                .wheel_speeds(profile.robot.wheel_base)
+                .0;
+        }
+    }
+    let frame_us = started.elapsed().as_secs_f64() * 1e6 / frames.max(1) as f64;
+    std::hint::black_box(sink);
+    Ok(TeamBench {
+        team: name.to_string(),
+        frames,
+        frame_us,
+    })
+}

@@ -331,6 +331,10 @@ struct BenchArgs {
     /// others, control law, limits).
     #[arg(long, conflicts_with_all = ["association", "vision"])]
     skills: bool,
+    /// Instead of matches: the cost of the whole home team's decision for one frame
+    /// (five brains: roles, modes, pass and shot evaluation, skills).
+    #[arg(long, conflicts_with_all = ["association", "vision", "skills"])]
+    team: bool,
     /// Print one JSON object per mode.
     #[arg(long)]
     json: bool,
@@ -850,6 +854,24 @@ fn vision_detect(
 
 fn run_bench(args: BenchArgs) -> ExitCode {
     let config = args.game.config();
+    if args.team {
+        let r = match bench::team(&config.home, 100_000, config.seed) {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        if args.json {
+            println!("{}", serde_json::to_string(&r).unwrap_or_default());
+        } else {
+            println!(
+                "team {}: {:.2} us per frame for all five brains, over {} frames",
+                r.team, r.frame_us, r.frames
+            );
+        }
+        return ExitCode::SUCCESS;
+    }
     if args.skills {
         let r = bench::skills(1_000_000, config.seed);
         if args.json {

@@ -36,7 +36,7 @@ impl Default for BallHandlingParams {
     fn default() -> Self {
         BallHandlingParams {
             behind_gap: 40.0,
-            aligned_within: 22.0,
+            aligned_within: 40.0,
             follow_through: 300.0,
             lead_time: 0.4,
             still_speed: 60.0,

@@ -106,6 +106,11 @@ impl Team for Cmunited {
             last_command_speed: 0.0,
             now: 0.0,
             events: Vec::new(),
+            rules: profile.rules,
+            stuck: StuckWatch {
+                anchor: Vec2::zeros(),
+                since: 0.0,
+            },
         })
     }
 }
@@ -132,6 +137,8 @@ struct CmunitedBrain {
     /// The time of the frame being decided, s.
     now: f64,
     events: Vec<TeamEvent>,
+    rules: field::Rules,
+    stuck: StuckWatch,
 }
 
 /// A world model seen from the side that attacks +x (positions turned by half a turn for
@@ -163,6 +170,16 @@ fn attacking_plus_x(world: &WorldModel) -> WorldModel {
 struct Plan {
     modes: Vec<Mode>,
     kick: Option<Kick>,
+    /// The robot that waits for a stuck-ball restart, and where.
+    restart: Option<(usize, Pose)>,
+}
+
+/// The referee's stuck-ball rule, watched from the world model: the ball has stayed
+/// within the rule's distance of `anchor` since `since`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StuckWatch {
+    anchor: Vec2,
+    since: f64,
 }
 
 impl CmunitedBrain {
@@ -278,7 +295,70 @@ impl CmunitedBrain {
                 }
             }
         }
-        Plan { modes, kick }
+        let restart = self.restart_taker(world, ball);
+        Plan {
+            modes,
+            kick,
+            restart,
+        }
+    }
+
+    /// A set play for the stuck-ball restart: the referee will place a ball that has not
+    /// moved for the rule's time at the nearest free point on the centre line, so, a
+    /// little before, the field robot nearest to that point waits just behind it.
+    fn restart_taker(&mut self, world: &WorldModel, ball: &BallEstimate) -> Option<(usize, Pose)> {
+        if (ball.position - self.stuck.anchor).norm() > self.rules.stuck_ball_distance {
+            self.stuck = StuckWatch {
+                anchor: ball.position,
+                since: world.t,
+            };
+        }
+        let lead = self.tactics().restart_lead;
+        if lead <= 0.0 || world.t - self.stuck.since < self.rules.stuck_ball_time - lead {
+            return None;
+        }
+        // Lined up behind the restart spot for a shot, so the first touch is the shot.
+        let f = self.field;
+        let r = self.bodies.ball_radius;
+        let spot = Vec2::new(
+            0.0,
+            ball.position
+                .y
+                .clamp(-f.half_width() + r, f.half_width() - r),
+        );
+        let u = (self.shot_target(spot) - spot)
+            .try_normalize(1e-9)
+            .unwrap_or(Vec2::new(1.0, 0.0));
+        let wait = spot - u * (self.bodies.robot_half_length + r + 15.0);
+        let margin = 0.8 * self.bodies.robot_radius;
+        let wait = Pose {
+            position: Vec2::new(
+                wait.x,
+                wait.y
+                    .clamp(-f.half_width() + margin, f.half_width() - margin),
+            ),
+            heading: u.y.atan2(u.x),
+        };
+        (0..self.roles.positions.len())
+            .filter(|&n| self.class(n) != Some(PositionClass::Goalkeeper))
+            .filter_map(|n| {
+                world
+                    .robot(n as u8)
+                    .map(|r| (n, (r.position - wait.position).norm()))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(n, _)| (n, wait))
+    }
+
+    /// Where a shot from `ball` aims: the goal's back, level with the ball but inside
+    /// the posts.
+    fn shot_target(&self, ball: Vec2) -> Vec2 {
+        let f = self.field;
+        let inside = f.goal_width / 2.0 - self.tactics().shot_post_margin;
+        Vec2::new(
+            f.half_length() + f.goal_depth / 2.0,
+            ball.y.clamp(-inside, inside),
+        )
     }
 
     /// How far robot `r` is from the ball, counting the detour to get behind it.
@@ -367,18 +447,21 @@ impl CmunitedBrain {
     ) -> RobotCommand {
         let f = self.field;
         let goal = Vec2::new(f.half_length() + f.goal_depth / 2.0, 0.0);
+        let clear_line = -f.half_length() + self.tactics().clear_depth;
         let target = match kick {
+            // Deep in the own half, the ball goes out to the wing, away from the goal.
+            _ if ball.position.x < clear_line => {
+                let side = if ball.position.y >= 0.0 { 1.0 } else { -1.0 };
+                Vec2::new(
+                    ball.position.x + self.tactics().clear_length,
+                    side * (f.half_width() - 100.0),
+                )
+            }
             Some(Kick::Pass { to, .. }) => world
                 .robot(to as u8)
                 .map(|r| r.position + Vec2::new(self.tactics().pass_lead, 0.0))
                 .unwrap_or(goal),
-            _ => Vec2::new(
-                goal.x,
-                ball.position.y.clamp(
-                    -f.goal_width / 2.0 + self.tactics().shot_post_margin,
-                    f.goal_width / 2.0 - self.tactics().shot_post_margin,
-                ),
-            ),
+            _ => self.shot_target(ball.position),
         };
         let seen = self.ball_for_skills(ball);
         let action = handle_ball(
@@ -438,12 +521,26 @@ impl CmunitedBrain {
     ) -> RobotCommand {
         let home = self.home(self.number).unwrap_or(pose.position);
         let [dx, dy] = self.tactics().inactive_follow;
-        // Drift with the ball a little, and face it.
-        let spot = home
-            + Vec2::new(
+        let guard = self.tactics().defender_guard;
+        let spot = if self.class(self.number) == Some(PositionClass::Defender) && guard > 0.0 {
+            // A defender guards the line from the ball to the own goal, on its side of it.
+            let goal = Vec2::new(-self.field.half_length(), 0.0);
+            let on_line = goal + (ball.position - goal) * guard;
+            let side = home.y.signum() * self.tactics().defender_spread;
+            let across = (ball.position - goal)
+                .try_normalize(1e-9)
+                .map(|u| Vec2::new(-u.y, u.x))
+                .unwrap_or(Vec2::new(0.0, 1.0));
+            let min_x = -self.field.half_length() + self.tactics().defender_min_depth;
+            let p = on_line + across * side;
+            Vec2::new(p.x.max(min_x), p.y)
+        } else {
+            // Drift with the ball a little, and face it.
+            home + Vec2::new(
                 dx * (ball.position.x - home.x),
                 dy * (ball.position.y - home.y),
-            );
+            )
+        };
         let face = (ball.position - spot).y.atan2((ball.position - spot).x);
         self.drive(me, pose, spot, Some(face), obstacles, true)
     }
@@ -479,6 +576,18 @@ impl Brain for CmunitedBrain {
         };
         if self.class(self.number) == Some(PositionClass::Goalkeeper) {
             return self.goalkeeper(&me, &pose, &ball);
+        }
+        if let Some((taker, wait)) = plan.restart {
+            if taker == self.number {
+                return self.drive(
+                    &me,
+                    &pose,
+                    wait.position,
+                    Some(wait.heading),
+                    &obstacles,
+                    true,
+                );
+            }
         }
         match plan
             .modes
@@ -526,6 +635,102 @@ mod tests {
         assert_eq!(brain.ball_for_skills(&ball).velocity, ball.velocity);
     }
 
+    fn world(ball: Vec2, ours: &[Vec2], situation: tracking::Situation) -> WorldModel {
+        let profile = FieldProfile::Robocup97.profile();
+        WorldModel {
+            t: 1.0,
+            field: profile.field,
+            team: field::TeamColor::Blue,
+            attack_sign: 1.0,
+            ball: Some(BallEstimate {
+                position: ball,
+                velocity: Vec2::zeros(),
+                lambda: 0.99,
+                time_step: 1.0 / 30.0,
+                covariance: [[0.0; 5]; 5],
+            }),
+            ours: ours
+                .iter()
+                .enumerate()
+                .map(|(n, p)| RobotEstimate {
+                    id: field::RobotId::new(field::TeamColor::Blue, n as u8),
+                    position: *p,
+                    heading: Some(0.0),
+                    velocity: Vec2::zeros(),
+                    confidence: 1.0,
+                })
+                .collect(),
+            opponents: Vec::new(),
+            situation,
+        }
+    }
+
+    const LINEUP: [Vec2; 5] = [
+        Vec2::new(-1300.0, 0.0),
+        Vec2::new(-800.0, 0.0),
+        Vec2::new(-150.0, 0.0),
+        Vec2::new(600.0, 350.0),
+        Vec2::new(600.0, -350.0),
+    ];
+
+    #[test]
+    fn a_lead_switches_to_the_defensive_formation_and_reports_it() {
+        let profile = FieldProfile::Robocup97.profile();
+        let mut brain = test_brain(&profile);
+        let level = tracking::Situation {
+            our_goals: 0,
+            their_goals: 0,
+            time_left: 500.0,
+        };
+        brain.decide(&world(Vec2::new(-100.0, 0.0), &LINEUP, level));
+        assert!(brain.take_events().is_empty());
+        let ahead = tracking::Situation {
+            our_goals: 1,
+            ..level
+        };
+        brain.decide(&world(Vec2::new(-100.0, 0.0), &LINEUP, ahead));
+        assert_eq!(
+            brain.take_events(),
+            [TeamEvent::FormationSwitch {
+                from: "balanced".into(),
+                to: "defensive".into()
+            }]
+        );
+        // Without formation switching, the lead changes nothing.
+        let mut fixed = CmunitedBrain {
+            without: Ablations::NONE.without(Idea::FormationSwitching),
+            ..test_brain(&profile)
+        };
+        fixed.decide(&world(Vec2::new(-100.0, 0.0), &LINEUP, ahead));
+        assert!(fixed.take_events().is_empty());
+        assert_eq!(fixed.roles.formation, "balanced");
+    }
+
+    #[test]
+    fn the_midfielder_chasing_into_a_forwards_region_takes_its_position() {
+        let profile = FieldProfile::Robocup97.profile();
+        let mut brain = test_brain(&profile);
+        // The midfielder (robot 2) is nearest a ball deep in the left forward's region.
+        let mut lineup = LINEUP;
+        lineup[2] = Vec2::new(850.0, 450.0);
+        lineup[3] = Vec2::new(300.0, 700.0);
+        let level = tracking::Situation::default();
+        brain.decide(&world(Vec2::new(900.0, 500.0), &lineup, level));
+        assert_eq!(
+            brain.take_events(),
+            [TeamEvent::RoleSwitch {
+                robots: [2, 3],
+                positions: ["left-forward".into(), "midfielder".into()]
+            }]
+        );
+        let mut fixed = CmunitedBrain {
+            without: Ablations::NONE.without(Idea::RoleSwitching),
+            ..test_brain(&profile)
+        };
+        fixed.decide(&world(Vec2::new(900.0, 500.0), &lineup, level));
+        assert!(fixed.take_events().is_empty());
+    }
+
     fn test_brain(profile: &Profile) -> CmunitedBrain {
         let agreement = LockerRoom::cmunited97();
         CmunitedBrain {
@@ -548,6 +753,11 @@ mod tests {
             last_command_speed: 0.0,
             now: 0.0,
             events: Vec::new(),
+            rules: profile.rules,
+            stuck: StuckWatch {
+                anchor: Vec2::zeros(),
+                since: 0.0,
+            },
         }
     }
 }

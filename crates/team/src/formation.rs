@@ -84,17 +84,38 @@ pub struct Tactics {
     pub pass_lead: f64,
     /// Shots aim at least this far inside the posts, mm.
     pub shot_post_margin: f64,
+    /// How long before a stuck-ball restart a robot goes to wait behind the restart
+    /// spot, s (0: no set play).
+    pub restart_lead: f64,
+    /// An inactive defender stands this fraction of the way from the own goal to the
+    /// ball (0: at its home, following the ball like the others).
+    pub defender_guard: f64,
+    /// How far a defender of a pair stands to its side of that line, mm.
+    pub defender_spread: f64,
+    /// Defenders stay at least this far in front of the own goal line, mm.
+    pub defender_min_depth: f64,
+    /// Within this distance of the own goal line the active robot clears the ball to the
+    /// wing instead of passing or shooting, mm (0: never).
+    pub clear_depth: f64,
+    /// How far forward a clearance aims, mm.
+    pub clear_length: f64,
 }
 
 impl Default for Tactics {
     fn default() -> Self {
         Tactics {
             mode_hysteresis: 60.0,
-            wrong_side_penalty: 0.0,
+            wrong_side_penalty: 200.0,
             inactive_follow: [0.25, 0.3],
             near_ball: 300.0,
             pass_lead: 150.0,
             shot_post_margin: 80.0,
+            restart_lead: 4.0,
+            defender_guard: 0.4,
+            defender_spread: 120.0,
+            defender_min_depth: 300.0,
+            clear_depth: 0.0,
+            clear_length: 700.0,
         }
     }
 }
@@ -339,6 +360,25 @@ mod tests {
         assert!(a.formations["balanced"]
             .positions
             .contains(&"left-forward".to_string()));
+    }
+
+    #[test]
+    fn the_shipped_file_states_the_defaults_of_the_code() {
+        let a = LockerRoom::cmunited97();
+        assert_eq!(a.tactics, Tactics::default());
+        assert_eq!(a.ball_handling, BallHandlingParams::default());
+        assert_eq!(a.kickoff_positions("balanced", true).len(), 5);
+        // The kicker stands just behind the ball at the centre.
+        assert!(a
+            .kickoff_positions("balanced", true)
+            .iter()
+            .any(|p| p.y == 0.0 && p.x > -120.0));
+        let bad = CMUNITED97.replace(
+            "[-96.0, 0.0], [-300.0, 450.0]",
+            "[96.0, 0.0], [-300.0, 450.0]",
+        );
+        let e = LockerRoom::parse(&bad, 5).unwrap_err();
+        assert_eq!(e.key, "formations.balanced.kickoff.kicking");
     }
 
     #[test]
