@@ -264,7 +264,7 @@ impl Match {
             models[color.index()].situation = Situation {
                 our_goals: self.referee.score(color),
                 their_goals: self.referee.score(color.opponent()),
-                time_left: (self.referee.duration() - state.t).max(0.0),
+                time_left: Some((self.referee.duration() - state.t).max(0.0)),
             };
         }
         for color in TeamColor::BOTH {
@@ -280,6 +280,12 @@ impl Match {
                             positions,
                         },
                         TeamEvent::FormationSwitch { from, to } => {
+                            let team = &self.teams[color.index()];
+                            let spots = [false, true]
+                                .map(|kicking| team.formation_kickoff(&self.profile, &to, kicking));
+                            if let [Some(receiving), Some(kicking)] = spots {
+                                self.referee.set_kickoff(color, [receiving, kicking]);
+                            }
                             MatchEventKind::FormationSwitch {
                                 team: color,
                                 from,

@@ -269,11 +269,8 @@ impl PlayArgs {
             Some(path) => {
                 let text = std::fs::read_to_string(path)
                     .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-                let robots = field.profile().robots_per_team;
-                Some(
-                    LockerRoom::parse(&text, robots)
-                        .map_err(|e| format!("{}: {e}", path.display()))?,
-                )
+                // The agreement is for the paper's five robots, whatever the field.
+                Some(LockerRoom::parse(&text, 5).map_err(|e| format!("{}: {e}", path.display()))?)
             }
             None => None,
         };

@@ -129,6 +129,11 @@ impl Referee {
         }
     }
 
+    /// New kick-off positions for `team` (its formation changed), from the next kick-off.
+    pub fn set_kickoff(&mut self, team: TeamColor, positions: KickoffPositions) {
+        self.kickoff[team.index()] = positions;
+    }
+
     pub fn duration(&self) -> f64 {
         self.duration
     }

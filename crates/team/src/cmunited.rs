@@ -64,19 +64,27 @@ impl Team for Cmunited {
     }
 
     fn kickoff_positions(&self, profile: &Profile, kicking: bool) -> Vec<field::Pose> {
+        self.formation_kickoff(profile, &self.agreement.default_formation, kicking)
+            .unwrap_or_else(|| profile.default_kickoff_positions(profile.robots_per_team, kicking))
+    }
+
+    fn formation_kickoff(
+        &self,
+        profile: &Profile,
+        formation: &str,
+        kicking: bool,
+    ) -> Option<Vec<Pose>> {
         let scale = field_scale(profile);
-        let formation = &self.agreement.default_formation;
         let spots = self.agreement.kickoff_positions(formation, kicking);
-        if spots.len() != profile.robots_per_team {
-            return profile.default_kickoff_positions(profile.robots_per_team, kicking);
-        }
-        spots
-            .into_iter()
-            .map(|p| Pose {
-                position: p.component_mul(&scale),
-                heading: 0.0,
-            })
-            .collect()
+        (spots.len() == profile.robots_per_team).then(|| {
+            spots
+                .into_iter()
+                .map(|p| Pose {
+                    position: p.component_mul(&scale),
+                    heading: 0.0,
+                })
+                .collect()
+        })
     }
 
     fn brain(&self, number: u8, profile: &Profile) -> Box<dyn Brain> {
@@ -111,6 +119,7 @@ impl Team for Cmunited {
                 anchor: Vec2::zeros(),
                 since: 0.0,
             },
+            committed: None,
         })
     }
 }
@@ -139,6 +148,8 @@ struct CmunitedBrain {
     events: Vec<TeamEvent>,
     rules: field::Rules,
     stuck: StuckWatch,
+    /// The active robot and the kick it is lining up.
+    committed: Option<(usize, Kick)>,
 }
 
 /// A world model seen from the side that attacks +x (positions turned by half a turn for
@@ -188,13 +199,21 @@ impl CmunitedBrain {
     }
 
     fn home(&self, number: usize) -> Option<Vec2> {
-        let name = self.roles.positions.get(number)?;
+        let Some(name) = self.roles.positions.get(number) else {
+            // Robots beyond the five-a-side agreement (SSL fields) guard the goal, spread
+            // across the own half.
+            let extra = (number - self.roles.positions.len()) as f64;
+            let y = if extra as usize % 2 == 0 { 0.3 } else { -0.3 } * self.field.half_width();
+            return Some(Vec2::new(-0.55 * self.field.half_length(), y));
+        };
         let p = self.agreement.positions.get(name)?;
         Some(p.home().component_mul(&self.scale))
     }
 
     fn class(&self, number: usize) -> Option<PositionClass> {
-        let name = self.roles.positions.get(number)?;
+        let Some(name) = self.roles.positions.get(number) else {
+            return Some(PositionClass::Defender);
+        };
         Some(self.agreement.positions.get(name)?.class)
     }
 
@@ -217,7 +236,10 @@ impl CmunitedBrain {
             let situation = world.situation;
             let wanted = self
                 .agreement
-                .formation_for(situation.goal_difference(), situation.time_left)
+                .formation_for(
+                    situation.goal_difference(),
+                    situation.time_left.unwrap_or(f64::INFINITY),
+                )
                 .to_string();
             let from = self.roles.formation.clone();
             if self.roles.change_formation(&self.agreement, &wanted) && self.reporter {
@@ -228,7 +250,14 @@ impl CmunitedBrain {
         let scale = self.scale;
         let ball_at = ball.position.component_div(&scale);
         // Distances to the ball of every field robot, the goalkeeper excluded.
-        let distances: Vec<Option<f64>> = (0..self.roles.positions.len())
+        let robots = world
+            .ours
+            .iter()
+            .map(|r| r.id.number as usize + 1)
+            .max()
+            .unwrap_or(0)
+            .max(self.roles.positions.len());
+        let distances: Vec<Option<f64>> = (0..robots)
             .map(|n| {
                 if self.class(n) == Some(PositionClass::Goalkeeper) {
                     return None;
@@ -258,21 +287,32 @@ impl CmunitedBrain {
                             .iter()
                             .filter_map(|name| self.roles.positions.iter().position(|q| q == name))
                             .filter_map(|n| world.robot(n as u8).map(|r| (n, r.position)))
+                            // Forward passes only: a ball played back is the opponents'.
+                            .filter(|(_, at)| {
+                                (ball.position - goal).norm() - (at - goal).norm()
+                                    >= self.tactics().min_pass_gain
+                            })
                             .collect()
                     })
                     .unwrap_or_default()
             } else {
                 Vec::new()
             };
-            choose_kick(
-                ball.position,
-                goal,
-                &receivers,
-                &opponents,
-                &self.agreement.evaluation.params(),
-                self.agreement.evaluation.pass_bias,
-            )
+            let params = self.agreement.evaluation.params();
+            let bias = self.agreement.evaluation.pass_bias;
+            let best = choose_kick(ball.position, goal, &receivers, &opponents, &params, bias);
+            // The robot keeps its kick unless another is clearly better: a choice that
+            // flips from frame to frame never gets kicked.
+            let kept = self
+                .committed
+                .filter(|(robot, _)| *robot == a)
+                .and_then(|(_, k)| {
+                    k.revalued(ball.position, goal, &receivers, &opponents, &params, bias)
+                })
+                .filter(|k| best.value() <= k.value() * (1.0 + self.tactics().kick_hysteresis));
+            kept.unwrap_or(best)
         });
+        self.committed = closest.zip(kick);
         let receiver = match kick {
             Some(Kick::Pass { to, .. }) => Some(to),
             _ => None,
@@ -448,7 +488,19 @@ impl CmunitedBrain {
         let f = self.field;
         let goal = Vec2::new(f.half_length() + f.goal_depth / 2.0, 0.0);
         let clear_line = -f.half_length() + self.tactics().clear_depth;
+        // An opponent dribbling the ball towards our goal (touching it, on its far side)
+        // cannot be stopped head-on: knock the ball sideways off its line instead.
+        let contact = self.bodies.robot_half_length + self.bodies.ball_radius;
+        let dribbled = self.tactics().tackle_sideways > 0.0
+            && world.opponents.iter().any(|o| {
+                let rel = o.position - ball.position;
+                rel.norm() < contact + self.tactics().tackle_reach && rel.x > 0.0
+            });
         let target = match kick {
+            _ if dribbled => {
+                let side = if ball.position.y >= 0.0 { 1.0 } else { -1.0 };
+                ball.position + Vec2::new(0.3, side).normalize() * self.tactics().tackle_sideways
+            }
             // Deep in the own half, the ball goes out to the wing, away from the goal.
             _ if ball.position.x < clear_line => {
                 let side = if ball.position.y >= 0.0 { 1.0 } else { -1.0 };
@@ -597,6 +649,14 @@ impl Brain for CmunitedBrain {
         {
             Mode::Active => self.active(&world, &me, &pose, &ball, plan.kick, &obstacles),
             Mode::Auxiliary => self.auxiliary(&me, &pose, &ball, &obstacles),
+            // Near the own goal a defender joins the active robot against the ball, so
+            // that a crowd of opponents is held up rather than pushed through.
+            Mode::Inactive
+                if self.class(self.number) == Some(PositionClass::Defender)
+                    && ball.position.x < -self.field.half_length() + self.tactics().jam_depth =>
+            {
+                self.active(&world, &me, &pose, &ball, None, &obstacles)
+            }
             Mode::Inactive => self.inactive(&me, &pose, &ball, &obstacles),
         }
     }
@@ -680,7 +740,7 @@ mod tests {
         let level = tracking::Situation {
             our_goals: 0,
             their_goals: 0,
-            time_left: 500.0,
+            time_left: Some(500.0),
         };
         brain.decide(&world(Vec2::new(-100.0, 0.0), &LINEUP, level));
         assert!(brain.take_events().is_empty());
@@ -714,6 +774,7 @@ mod tests {
         let mut lineup = LINEUP;
         lineup[2] = Vec2::new(850.0, 450.0);
         lineup[3] = Vec2::new(300.0, 700.0);
+        // Nobody says how long is left: no "level late" switch.
         let level = tracking::Situation::default();
         brain.decide(&world(Vec2::new(900.0, 500.0), &lineup, level));
         assert_eq!(
@@ -758,6 +819,7 @@ mod tests {
                 anchor: Vec2::zeros(),
                 since: 0.0,
             },
+            committed: None,
         }
     }
 }

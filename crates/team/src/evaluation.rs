@@ -165,17 +165,60 @@ pub fn choose_kick(
         value: shot_value(ball, goal, opponents, params),
     };
     for &(to, at) in receivers {
-        let nearer = ((ball - goal).norm() - (at - goal).norm()) / 1000.0;
-        let value =
-            pass_value(ball, at, goal, opponents, params) * (1.0 + pass_bias * nearer).max(0.0);
-        let best_value = match best {
-            Kick::Shot { value } | Kick::Pass { value, .. } => value,
-        };
-        if value > best_value {
+        let value = biased_pass_value(ball, at, goal, opponents, params, pass_bias);
+        if value > best.value() {
             best = Kick::Pass { to, value };
         }
     }
     best
+}
+
+/// A pass's value with the proximity bias of [`choose_kick`].
+fn biased_pass_value(
+    ball: Vec2,
+    receiver: Vec2,
+    goal: Vec2,
+    opponents: &[Vec2],
+    params: &EvaluationParams,
+    pass_bias: f64,
+) -> f64 {
+    let nearer = ((ball - goal).norm() - (receiver - goal).norm()) / 1000.0;
+    pass_value(ball, receiver, goal, opponents, params) * (1.0 + pass_bias * nearer).max(0.0)
+}
+
+impl Kick {
+    pub fn value(&self) -> f64 {
+        match *self {
+            Kick::Shot { value } | Kick::Pass { value, .. } => value,
+        }
+    }
+
+    /// This kick valued again in the present situation; `None` when its receiver is no
+    /// longer among `receivers`.
+    pub fn revalued(
+        &self,
+        ball: Vec2,
+        goal: Vec2,
+        receivers: &[(usize, Vec2)],
+        opponents: &[Vec2],
+        params: &EvaluationParams,
+        pass_bias: f64,
+    ) -> Option<Kick> {
+        match *self {
+            Kick::Shot { .. } => Some(Kick::Shot {
+                value: shot_value(ball, goal, opponents, params),
+            }),
+            Kick::Pass { to, .. } => {
+                receivers
+                    .iter()
+                    .find(|(n, _)| *n == to)
+                    .map(|&(_, at)| Kick::Pass {
+                        to,
+                        value: biased_pass_value(ball, at, goal, opponents, params, pass_bias),
+                    })
+            }
+        }
+    }
 }
 
 #[cfg(test)]

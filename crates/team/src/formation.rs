@@ -99,6 +99,19 @@ pub struct Tactics {
     pub clear_depth: f64,
     /// How far forward a clearance aims, mm.
     pub clear_length: f64,
+    /// Within this distance of the own goal line defenders go for the ball too, mm
+    /// (0: never).
+    pub jam_depth: f64,
+    /// The active robot changes the kick it is lining up only for one this much more
+    /// valuable (0.2: 20 %).
+    pub kick_hysteresis: f64,
+    /// A receiver must be at least this much nearer the opponent goal than the ball, mm.
+    pub min_pass_gain: f64,
+    /// When an opponent dribbles the ball towards the own goal, the active robot knocks
+    /// it this far sideways off the dribbler's line, mm (0: plays its kick regardless).
+    pub tackle_sideways: f64,
+    /// An opponent within this gap of the ball (edge to edge, mm) counts as dribbling it.
+    pub tackle_reach: f64,
 }
 
 impl Default for Tactics {
@@ -106,7 +119,7 @@ impl Default for Tactics {
         Tactics {
             mode_hysteresis: 60.0,
             wrong_side_penalty: 200.0,
-            inactive_follow: [0.25, 0.3],
+            inactive_follow: [0.1, 0.2],
             near_ball: 300.0,
             pass_lead: 150.0,
             shot_post_margin: 80.0,
@@ -116,6 +129,11 @@ impl Default for Tactics {
             defender_min_depth: 300.0,
             clear_depth: 0.0,
             clear_length: 700.0,
+            jam_depth: 1000.0,
+            kick_hysteresis: 0.3,
+            min_pass_gain: 500.0,
+            tackle_sideways: 1000.0,
+            tackle_reach: 40.0,
         }
     }
 }
@@ -386,7 +404,9 @@ mod tests {
         let a = LockerRoom::cmunited97();
         assert_eq!(a.formation_for(0, 500.0), "balanced");
         assert_eq!(a.formation_for(2, 500.0), "defensive");
-        assert_eq!(a.formation_for(-1, 60.0), "balanced");
+        assert_eq!(a.formation_for(-1, 500.0), "offensive");
+        assert_eq!(a.formation_for(0, 60.0), "offensive");
+        assert_eq!(a.formation_for(1, 60.0), "defensive");
     }
 
     #[test]

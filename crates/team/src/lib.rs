@@ -81,6 +81,17 @@ pub trait Team: Send + Sync {
         profile.default_kickoff_positions(profile.robots_per_team, kicking)
     }
 
+    /// Kick-off positions (attacking +x) while the team plays `formation`, for teams
+    /// that change formation; `None` keeps the ones of [`Team::kickoff_positions`].
+    fn formation_kickoff(
+        &self,
+        _profile: &Profile,
+        _formation: &str,
+        _kicking: bool,
+    ) -> Option<Vec<Pose>> {
+        None
+    }
+
     /// The brain of robot `number`.
     fn brain(&self, number: u8, profile: &Profile) -> Box<dyn Brain>;
 }

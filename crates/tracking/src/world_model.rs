@@ -149,8 +149,8 @@ pub struct RobotEstimate {
 pub struct Situation {
     pub our_goals: u32,
     pub their_goals: u32,
-    /// Seconds of play left in the match.
-    pub time_left: f64,
+    /// Seconds of play left in the match; `None` when nobody says.
+    pub time_left: Option<f64>,
 }
 
 impl Situation {
