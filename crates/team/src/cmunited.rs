@@ -202,8 +202,8 @@ impl CmunitedBrain {
         let Some(name) = self.roles.positions.get(number) else {
             // Robots beyond the five-a-side agreement (SSL fields) guard the goal, spread
             // across the own half.
-            let extra = (number - self.roles.positions.len()) as f64;
-            let y = if extra as usize % 2 == 0 { 0.3 } else { -0.3 } * self.field.half_width();
+            let extra = number - self.roles.positions.len();
+            let y = if extra.is_multiple_of(2) { 0.3 } else { -0.3 } * self.field.half_width();
             return Some(Vec2::new(-0.55 * self.field.half_length(), y));
         };
         let p = self.agreement.positions.get(name)?;

@@ -384,7 +384,14 @@ mod tests {
     fn the_shipped_file_states_the_defaults_of_the_code() {
         let a = LockerRoom::cmunited97();
         assert_eq!(a.tactics, Tactics::default());
-        assert_eq!(a.ball_handling, BallHandlingParams::default());
+        // The team collects moving balls with a shorter look-ahead than the skill's.
+        assert_eq!(
+            a.ball_handling,
+            BallHandlingParams {
+                lead_time: 0.05,
+                ..BallHandlingParams::default()
+            }
+        );
         assert_eq!(a.kickoff_positions("balanced", true).len(), 5);
         // The kicker stands just behind the ball at the centre.
         assert!(a
