@@ -79,6 +79,21 @@ impl Admission {
         self.accepted
     }
 
+    /// Counts a datagram of another message kind that was malformed.
+    pub fn count_malformed(&mut self) {
+        self.rejections.malformed += 1;
+    }
+
+    /// Counts a datagram of another message kind whose tag did not match.
+    pub fn count_forged(&mut self) {
+        self.rejections.forged += 1;
+    }
+
+    /// Counts a datagram of another message kind for an unregistered robot.
+    pub fn count_unregistered(&mut self) {
+        self.rejections.unregistered += 1;
+    }
+
     /// Admits one datagram received while the server is at camera frame `frame`: the
     /// command to execute, already within the robot's limits, or `None` (counted).
     pub fn admit(&mut self, bytes: &[u8], frame: u64) -> Option<AgentCommand> {

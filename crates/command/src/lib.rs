@@ -9,6 +9,8 @@
 //!   decisions reported back.
 //! - [`admission`]: which datagrams the server acts on (keys, registration, replays,
 //!   staleness), counted by reason, and commands brought within the robot's limits.
+//! - [`server`]: the command server over UDP, lock-step with the simulation, and the
+//!   agent's side of the link.
 //! - [`radio`]: radio frames with robot identification codes and checksums, and the
 //!   40 kbit/s half-duplex link that delays and drops them as its bandwidth allows.
 
@@ -16,8 +18,12 @@ pub mod admission;
 pub mod envelope;
 pub mod protocol;
 pub mod radio;
+pub mod server;
 
 pub use admission::{Admission, Rejections};
 pub use envelope::{Envelope, EnvelopeKind};
 pub use protocol::{AgentCommand, DecodeError, TeamKey};
 pub use radio::{LinkConfig, RadioLink, WheelCommand};
+pub use server::{
+    AgentLink, AgentServer, Exchange, FromServer, RobotStatus, ServerConfig, ServerStatus,
+};

@@ -268,3 +268,85 @@ pub fn team(name: &str, frames: usize, seed: u64) -> Result<TeamBench, team::Unk
         frame_us,
     })
 }
+
+/// The command server's throughput and the radio's capacity.
+#[derive(Debug, Clone, Serialize)]
+pub struct ServerBench {
+    pub commands: usize,
+    /// Authenticated agent commands received and admitted per second on loopback.
+    pub commands_per_s: f64,
+    /// Commands per second per robot the 40 kbit/s link carries for five robots.
+    pub radio_rate_addressed: f64,
+    pub radio_rate_broadcast: f64,
+    /// Whether 30 commands a second per robot (one per camera frame) fit.
+    pub thirty_per_robot_fit: bool,
+}
+
+/// Sends `commands` signed commands from a client thread to a server socket on loopback
+/// and admits them (decode, tag, registration, replay and staleness checks, clamping).
+pub fn server(commands: usize) -> std::io::Result<ServerBench> {
+    use command::{Admission, AgentCommand, LinkConfig, TeamKey};
+    use std::net::UdpSocket;
+    let profile = field::FieldProfile::Robocup97.profile();
+    let key = TeamKey::new(b"bench key".to_vec());
+    let mut admission = Admission::new(profile.robot, u64::MAX);
+    admission.register(field::TeamColor::Blue, key.clone(), &[0, 1, 2, 3, 4]);
+    let server = UdpSocket::bind("127.0.0.1:0")?;
+    server.set_read_timeout(Some(std::time::Duration::from_millis(200)))?;
+    let addr = server.local_addr()?;
+    let datagrams: Vec<[u8; command::protocol::COMMAND_LEN]> = (0..commands)
+        .map(|i| {
+            AgentCommand {
+                robot: field::RobotId::new(field::TeamColor::Blue, (i % 5) as u8),
+                seq: i as u64 + 1,
+                frame: i as u64,
+                command: field::RobotCommand::Wheels {
+                    left: 300.0,
+                    right: 310.0,
+                },
+            }
+            .encode(&key)
+        })
+        .collect();
+    let started = Instant::now();
+    let client = std::thread::spawn(move || -> std::io::Result<()> {
+        let socket = UdpSocket::bind("127.0.0.1:0")?;
+        for (i, d) in datagrams.iter().enumerate() {
+            socket.send_to(d, addr)?;
+            // Keep the kernel's receive buffer from overflowing.
+            if i % 64 == 63 {
+                std::thread::yield_now();
+            }
+        }
+        Ok(())
+    });
+    let mut buf = [0u8; 2048];
+    let mut admitted = 0usize;
+    let mut frame = 0u64;
+    let mut last = started;
+    while let Ok(n) = server.recv(&mut buf) {
+        frame += 1;
+        if admission
+            .admit(&buf[..n], frame + commands as u64)
+            .is_some()
+        {
+            admitted += 1;
+            last = Instant::now();
+        }
+        if admitted == commands {
+            break;
+        }
+    }
+    // Datagrams the kernel dropped under the burst end the run by a timeout, not counted.
+    let elapsed = (last - started).as_secs_f64();
+    let _ = client.join();
+    let link = LinkConfig::default();
+    let addressed = link.command_rate(5, false);
+    Ok(ServerBench {
+        commands: admitted,
+        commands_per_s: admitted as f64 / elapsed.max(1e-9),
+        radio_rate_addressed: addressed,
+        radio_rate_broadcast: link.command_rate(5, true),
+        thirty_per_robot_fit: addressed >= 30.0,
+    })
+}

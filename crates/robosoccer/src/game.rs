@@ -1,6 +1,7 @@
 //! One match, frame by frame: camera frame -> perception -> tracking -> world model ->
 //! brains -> commands -> physics, with the referee watching (the paper's Figure 2).
 
+use crate::agents::{AgentError, AgentSpec, Agents, ProcessAgents};
 use crate::report::MatchReport;
 use field::{DetectionFrame, FieldProfile, Pose, Profile, RobotCommand, RobotId, TeamColor};
 use rand::SeedableRng;
@@ -53,6 +54,9 @@ pub struct MatchConfig {
     pub association: Association,
     /// How each team is built (ideas switched off, agreement): home, away.
     pub teams: [TeamOptions; 2],
+    /// Where the brains run: in this process, or one process per robot behind the
+    /// command server.
+    pub agents: Agents,
 }
 
 impl Default for MatchConfig {
@@ -69,6 +73,7 @@ impl Default for MatchConfig {
             noise: DetectionNoise::default(),
             association: Association::Gated,
             teams: Default::default(),
+            agents: Agents::InProcess,
         }
     }
 }
@@ -81,6 +86,14 @@ pub enum MatchError {
     BadDuration(f64),
     #[error("camera perception sees the robocup97 field only (one 640x480 camera), not {0}")]
     CameraField(FieldProfile),
+    #[error("{0}")]
+    Agents(String),
+}
+
+impl From<AgentError> for MatchError {
+    fn from(e: AgentError) -> MatchError {
+        MatchError::Agents(e.to_string())
+    }
 }
 
 /// A match in progress.
@@ -103,6 +116,12 @@ pub struct Match {
     last_detections: Option<DetectionFrame>,
     /// The camera and vision of `camera` perception.
     camera: Option<(sim::Renderer, vision::Vision)>,
+    /// The command server and agents, when the brains run in their own processes.
+    agents: Option<ProcessAgents>,
+    /// Camera frames played.
+    frame: u64,
+    /// Frames in which the command server's socket failed.
+    server_errors: u64,
 }
 
 impl Match {
@@ -159,7 +178,35 @@ impl Match {
             audits: Default::default(),
             last_detections: None,
             camera: None,
+            agents: None,
+            frame: 0,
+            server_errors: 0,
         };
+        if game.config.agents != Agents::InProcess {
+            let mut specs = Vec::new();
+            for color in TeamColor::BOTH {
+                let i = color.index();
+                let name = if i == 0 {
+                    &game.config.home
+                } else {
+                    &game.config.away
+                };
+                for n in 0..frames[i].len() {
+                    specs.push(AgentSpec {
+                        robot: RobotId::new(color, n as u8),
+                        team_name: name.clone(),
+                        field: game.config.field,
+                        options: game.config.teams[i].clone(),
+                    });
+                }
+            }
+            game.agents = Some(ProcessAgents::start(
+                &game.config.agents,
+                specs,
+                game.profile.robot,
+                game.config.seed,
+            )?);
+        }
         if game.config.perception == Perception::Camera {
             let vision_config = vision::VisionConfig::default();
             let renderer = sim::Renderer::new(
@@ -267,43 +314,84 @@ impl Match {
                 time_left: Some((self.referee.duration() - state.t).max(0.0)),
             };
         }
-        for color in TeamColor::BOTH {
-            let model = &models[color.index()];
-            for (number, brain) in self.brains[color.index()].iter_mut().enumerate() {
-                let id = RobotId::new(color, number as u8);
-                let command = brain.decide(model);
-                for event in brain.take_events() {
-                    let kind = match event {
-                        TeamEvent::RoleSwitch { robots, positions } => MatchEventKind::RoleSwitch {
-                            team: color,
-                            robots,
-                            positions,
-                        },
-                        TeamEvent::FormationSwitch { from, to } => {
-                            let team = &self.teams[color.index()];
-                            let spots = [false, true]
-                                .map(|kicking| team.formation_kickoff(&self.profile, &to, kicking));
-                            if let [Some(receiving), Some(kicking)] = spots {
-                                self.referee.set_kickoff(color, [receiving, kicking]);
-                            }
-                            MatchEventKind::FormationSwitch {
-                                team: color,
-                                from,
-                                to,
-                            }
-                        }
-                    };
-                    self.events.push(MatchEvent { t: state.t, kind });
+        self.frame += 1;
+        let mut decided: Vec<(RobotId, RobotCommand)> = Vec::new();
+        let mut team_events: Vec<(TeamColor, TeamEvent)> = Vec::new();
+        match &mut self.agents {
+            None => {
+                for color in TeamColor::BOTH {
+                    let model = &models[color.index()];
+                    for (number, brain) in self.brains[color.index()].iter_mut().enumerate() {
+                        decided.push((RobotId::new(color, number as u8), brain.decide(model)));
+                        team_events.extend(brain.take_events().into_iter().map(|e| (color, e)));
+                    }
                 }
-                if self.sim.command(id, command).is_err() {
-                    self.refused_commands += 1;
-                    let _ = self.sim.command(id, RobotCommand::STOP);
+            }
+            Some(agents) => {
+                let period = self.profile.frame_period();
+                let payload =
+                    |c: TeamColor| serde_json::to_vec(&models[c.index()]).unwrap_or_default();
+                match agents.server.exchange(self.frame, state.t, period, payload) {
+                    Ok(exchange) => {
+                        decided = exchange.commands.clone();
+                        team_events.extend(
+                            ProcessAgents::decode_events(&exchange.events)
+                                .into_iter()
+                                .map(|(robot, e)| (robot.team, e)),
+                        );
+                    }
+                    // The socket failed: the robots hold their commands until they time out.
+                    Err(_) => self.server_errors += 1,
                 }
+            }
+        }
+        for (color, event) in team_events {
+            self.team_event(color, event, state.t);
+        }
+        for (id, command) in decided {
+            if self.sim.command(id, command).is_err() {
+                self.refused_commands += 1;
+                let _ = self.sim.command(id, RobotCommand::STOP);
             }
         }
         self.sim.step_frame();
         let events = self.referee.update(&mut self.sim);
         self.events.extend(events);
+    }
+
+    /// Records a team decision as a match event; a formation change also changes the
+    /// team's kick-off spots.
+    fn team_event(&mut self, color: TeamColor, event: TeamEvent, t: f64) {
+        let kind = match event {
+            TeamEvent::RoleSwitch { robots, positions } => MatchEventKind::RoleSwitch {
+                team: color,
+                robots,
+                positions,
+            },
+            TeamEvent::FormationSwitch { from, to } => {
+                let team = &self.teams[color.index()];
+                let spots = [false, true]
+                    .map(|kicking| team.formation_kickoff(&self.profile, &to, kicking));
+                if let [Some(receiving), Some(kicking)] = spots {
+                    self.referee.set_kickoff(color, [receiving, kicking]);
+                }
+                MatchEventKind::FormationSwitch {
+                    team: color,
+                    from,
+                    to,
+                }
+            }
+        };
+        self.events.push(MatchEvent { t, kind });
+    }
+
+    /// The command server and agent processes (`--agents process` or `external`).
+    pub fn agents(&self) -> Option<&ProcessAgents> {
+        self.agents.as_ref()
+    }
+
+    pub fn agents_mut(&mut self) -> Option<&mut ProcessAgents> {
+        self.agents.as_mut()
     }
 
     /// The detections the trackers saw in the last frame (`detections` perception).

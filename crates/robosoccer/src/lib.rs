@@ -4,6 +4,8 @@
 //!
 //! # Layout
 //!
+//! - [`agents`]: robot brains as separate processes behind the command server
+//!   (`--agents process`, `robosoccer agent`, `robosoccer server`).
 //! - [`game`]: one match: simulator, referee, perception, one tracker and one set of
 //!   brains per team, frame by frame; and its report.
 //! - [`report`]: the match report as JSON and as a human summary.
@@ -16,6 +18,7 @@
 //! - [`tournament`]: many seeded matches in parallel, standings with confidence
 //!   intervals, shards and their merging (`robosoccer tournament`).
 
+pub mod agents;
 pub mod bench;
 pub mod camera_io;
 pub mod figures;

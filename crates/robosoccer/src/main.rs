@@ -4,12 +4,15 @@
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
+use command::ServerConfig;
 use field::FieldProfile;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use robosoccer::agents::Agents;
 use robosoccer::tournament::{self, Shard};
 use robosoccer::{bench, camera_io, scenario, track, Match, MatchConfig, Perception};
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -42,9 +45,105 @@ enum Command {
     Scenario(ScenarioArgs),
     /// Draw one trial of a skill as the paper's figures do.
     Plot(PlotArgs),
+    /// Run the command server for a match whose brains are agent processes started
+    /// elsewhere (`robosoccer agent`), and report the match.
+    Server(ServerArgs),
+    /// One robot's brain as its own process, playing through a command server.
+    Agent(AgentArgs),
     /// Play many seeded matches against one or more opponents, in parallel, and report
     /// the standings (`tournament merge FILES...` adds up shard reports).
     Tournament(TournamentArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum AgentsArg {
+    /// Every brain in this process.
+    Inprocess,
+    /// One `robosoccer agent` process per robot on loopback, behind the command server.
+    Process,
+}
+
+/// The command server's options, shared by `match --agents process` and `server`.
+#[derive(Args)]
+struct ServerOptions {
+    /// A robot whose brain has been silent this long (simulated ms) is stopped.
+    #[arg(long, default_value_t = 100.0, value_name = "MS", value_parser = parse_positive)]
+    silence_ms: f64,
+    /// Drop this fraction of the agents' datagrams on purpose (fault tests), 0 to 1.
+    #[arg(long, default_value_t = 0.0, value_name = "FRACTION", value_parser = parse_fraction)]
+    drop_datagrams: f64,
+}
+
+impl ServerOptions {
+    fn config(&self, listen: SocketAddr, seed: u64) -> ServerConfig {
+        ServerConfig {
+            listen,
+            silence: self.silence_ms / 1000.0,
+            drop_fraction: self.drop_datagrams,
+            drop_seed: seed,
+            ..ServerConfig::default()
+        }
+    }
+}
+
+#[derive(Args)]
+struct ServerArgs {
+    #[command(flatten)]
+    game: GameArgs,
+    #[command(flatten)]
+    play: PlayArgs,
+    #[command(flatten)]
+    server: ServerOptions,
+    /// Where the server listens for agents.
+    #[arg(long, default_value = "127.0.0.1:10400")]
+    listen: SocketAddr,
+    /// Files holding each team's key (hex): blue's, then yellow's.
+    #[arg(long, value_name = "FILE", required = true)]
+    blue_key_file: PathBuf,
+    #[arg(long, value_name = "FILE", required = true)]
+    yellow_key_file: PathBuf,
+    /// How long to wait for every agent to join, seconds.
+    #[arg(long, default_value_t = 60.0, value_parser = parse_positive)]
+    join_wait: f64,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct AgentArgs {
+    /// The command server.
+    #[arg(long, default_value = "127.0.0.1:10400")]
+    server: SocketAddr,
+    #[arg(long, value_parser = PossibleValuesParser::new(["blue", "yellow"]))]
+    team: String,
+    /// The robot's number in its team.
+    #[arg(long)]
+    robot: u8,
+    /// Which team's brain to run.
+    #[arg(long, default_value = "cmunited", value_parser = PossibleValuesParser::new(team::TEAM_NAMES))]
+    team_name: String,
+    #[arg(long, default_value = "robocup97", value_parser = PossibleValuesParser::new(FieldProfile::NAMES))]
+    field: String,
+    /// Ideas switched off (cmunited), as for `match --home-without`.
+    #[arg(long, value_name = "LIST", default_value = "", value_parser = parse_ablations)]
+    without: Ablations,
+    /// The locker-room agreement (cmunited).
+    #[arg(long, value_name = "FILE")]
+    team_config: Option<PathBuf>,
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(d) if d.is_finite() && d > 0.0 => Ok(d),
+        _ => Err("expected a positive number".to_string()),
+    }
+}
+
+fn parse_fraction(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(d) if (0.0..=1.0).contains(&d) => Ok(d),
+        _ => Err("expected a number from 0 to 1".to_string()),
+    }
 }
 
 #[derive(Args)]
@@ -307,6 +406,11 @@ struct MatchArgs {
     /// Pace the match to the wall clock.
     #[arg(long)]
     realtime: bool,
+    /// Where the robots' brains run.
+    #[arg(long, value_enum, default_value = "inprocess")]
+    agents: AgentsArg,
+    #[command(flatten)]
+    server: ServerOptions,
     /// Write every frame's detections to FILE, one JSON object per line (for
     /// `robosoccer track`; `detections` perception).
     #[arg(long, value_name = "FILE")]
@@ -332,6 +436,10 @@ struct BenchArgs {
     /// (five brains: roles, modes, pass and shot evaluation, skills).
     #[arg(long, conflicts_with_all = ["association", "vision", "skills"])]
     team: bool,
+    /// Instead of matches: the command server's throughput on loopback and the radio
+    /// link's command rate for five robots.
+    #[arg(long, conflicts_with_all = ["association", "vision", "skills", "team"])]
+    server: bool,
     /// Print one JSON object per mode.
     #[arg(long)]
     json: bool,
@@ -451,6 +559,8 @@ fn main() -> ExitCode {
     };
     match cli.command {
         Command::Match(args) => play_match(args),
+        Command::Server(args) => run_server(args),
+        Command::Agent(args) => run_agent(args),
         Command::Tournament(args) => run_tournament(args),
         Command::Bench(args) => run_bench(args),
         Command::Track(args) => run_track(args),
@@ -549,8 +659,24 @@ fn field_profile(name: &str) -> Result<FieldProfile, ExitCode> {
 }
 
 fn play_match(args: MatchArgs) -> ExitCode {
+    let agents = match args.agents {
+        AgentsArg::Inprocess => Agents::InProcess,
+        AgentsArg::Process => match std::env::current_exe() {
+            Ok(program) => Agents::Process {
+                program,
+                server: args
+                    .server
+                    .config(SocketAddr::from(([127, 0, 0, 1], 0)), args.game.seed),
+            },
+            Err(e) => {
+                eprintln!("error: cannot find the robosoccer binary to start agents: {e}");
+                return ExitCode::from(2);
+            }
+        },
+    };
     let config = match args.play.apply(MatchConfig {
         realtime: args.realtime,
+        agents,
         ..args.game.config()
     }) {
         Ok(config) => config,
@@ -622,6 +748,100 @@ fn play_match(args: MatchArgs) -> ExitCode {
         println!("{}", report.summary());
     }
     ExitCode::SUCCESS
+}
+
+fn run_server(args: ServerArgs) -> ExitCode {
+    let read_key = |path: &PathBuf| {
+        std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+    };
+    let keys = match (
+        read_key(&args.blue_key_file),
+        read_key(&args.yellow_key_file),
+    ) {
+        (Ok(b), Ok(y)) => [b.trim().to_string(), y.trim().to_string()],
+        (Err(e), _) | (_, Err(e)) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let agents = Agents::External {
+        server: args.server.config(args.listen, args.game.seed),
+        keys,
+        join_wait: std::time::Duration::from_secs_f64(args.join_wait),
+    };
+    let config = match args.play.apply(MatchConfig {
+        agents,
+        ..args.game.config()
+    }) {
+        Ok(config) => config,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let game = match Match::new(config) {
+        Ok(game) => game,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let report = game.run(|_| {});
+    if args.json {
+        println!("{}", report.to_json());
+    } else {
+        println!("{}", report.summary());
+    }
+    ExitCode::SUCCESS
+}
+
+fn run_agent(args: AgentArgs) -> ExitCode {
+    let fail = |e: String| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    };
+    let Ok(hex) = std::env::var(robosoccer::agents::KEY_VARIABLE) else {
+        return fail(format!(
+            "the team's key (hex) must be in the {} environment variable",
+            robosoccer::agents::KEY_VARIABLE
+        ));
+    };
+    let key = match robosoccer::agents::parse_key(&hex) {
+        Ok(key) => key,
+        Err(e) => return fail(e.to_string()),
+    };
+    let field: FieldProfile = match args.field.parse() {
+        Ok(f) => f,
+        Err(e) => return fail(format!("{e}")),
+    };
+    let agreement = match &args.team_config {
+        Some(path) => match std::fs::read_to_string(path) {
+            Ok(text) => match LockerRoom::parse(&text, 5) {
+                Ok(a) => Some(a),
+                Err(e) => return fail(format!("{}: {e}", path.display())),
+            },
+            Err(e) => return fail(format!("cannot read {}: {e}", path.display())),
+        },
+        None => None,
+    };
+    let team = if args.team == "blue" {
+        field::TeamColor::Blue
+    } else {
+        field::TeamColor::Yellow
+    };
+    let spec = robosoccer::agents::AgentSpec {
+        robot: field::RobotId::new(team, args.robot),
+        team_name: args.team_name,
+        field,
+        options: TeamOptions {
+            without: args.without,
+            agreement,
+        },
+    };
+    match robosoccer::agents::run_agent(args.server, &spec, key) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(e.to_string()),
+    }
 }
 
 fn run_tournament(args: TournamentArgs) -> ExitCode {
@@ -851,6 +1071,28 @@ fn vision_detect(
 
 fn run_bench(args: BenchArgs) -> ExitCode {
     let config = args.game.config();
+    if args.server {
+        let r = match bench::server(200_000) {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        if args.json {
+            println!("{}", serde_json::to_string(&r).unwrap_or_default());
+        } else {
+            println!(
+                "command server: {:.0} commands/s admitted on loopback ({} commands); radio at 40 kbit/s, 5 robots: {:.0} commands/s per robot addressed, {:.0} broadcast; 30 per robot {}",
+                r.commands_per_s,
+                r.commands,
+                r.radio_rate_addressed,
+                r.radio_rate_broadcast,
+                if r.thirty_per_robot_fit { "fit" } else { "do not fit" }
+            );
+        }
+        return ExitCode::SUCCESS;
+    }
     if args.team {
         let r = match bench::team(&config.home, 100_000, config.seed) {
             Ok(r) => r,

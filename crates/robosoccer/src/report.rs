@@ -44,6 +44,9 @@ pub struct MatchReport {
     /// How each team's tracker kept the robots' identities (`detections` perception).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tracking: Option<Tracking>,
+    /// The command server's counters, when the brains ran as separate processes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub command_server: Option<command::ServerStatus>,
     pub sim_time_s: f64,
     pub wall_time_s: f64,
 }
@@ -106,6 +109,7 @@ impl MatchReport {
                     away,
                 }
             }),
+            command_server: game.agents().map(|a| a.server.status()),
             sim_time_s: game.time(),
             wall_time_s,
         }
@@ -214,6 +218,23 @@ impl MatchReport {
             out,
             "  restarts: {stuck} stuck ball, {out_of_play} out of play"
         );
+        if let Some(server) = &self.command_server {
+            let r = &server.rejections;
+            let _ = writeln!(
+                out,
+                "  command server: {} commands accepted; dropped: {} forged, {} replayed, {} out of date, {} unregistered, {} malformed, {} not finite; {} lost; radio {} frames sent, {} dropped",
+                server.accepted,
+                r.forged,
+                r.replayed,
+                r.out_of_date,
+                r.unregistered,
+                r.malformed,
+                r.not_finite,
+                server.lost,
+                server.radio_frames_sent,
+                server.radio_frames_dropped
+            );
+        }
         let speed = if self.wall_time_s > 0.0 {
             self.sim_time_s / self.wall_time_s
         } else {

@@ -46,7 +46,8 @@ pub trait Brain: Send {
 }
 
 /// A team decision the match report shows.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
 pub enum TeamEvent {
     /// `robots[0]` now plays `positions[0]` and `robots[1]` plays `positions[1]`.
     RoleSwitch {
