@@ -45,6 +45,9 @@ enum Command {
     Scenario(ScenarioArgs),
     /// Draw one trial of a skill as the paper's figures do.
     Plot(PlotArgs),
+    /// Read SSL log files (plain or gzip): `log info FILE`, `log dump FILE`.
+    #[command(subcommand)]
+    Log(LogCommand),
     /// Run the command server for a match whose brains are agent processes started
     /// elsewhere (`robosoccer agent`), and report the match.
     Server(ServerArgs),
@@ -53,6 +56,22 @@ enum Command {
     /// Play many seeded matches against one or more opponents, in parallel, and report
     /// the standings (`tournament merge FILES...` adds up shard reports).
     Tournament(TournamentArgs),
+}
+
+#[derive(Subcommand)]
+enum LogCommand {
+    /// How many records of each type, the time they span, whether the file is indexed.
+    Info {
+        file: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Every record: offset, timestamp, type, size, and (with --json) the decoded message.
+    Dump {
+        file: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -560,6 +579,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Match(args) => play_match(args),
         Command::Server(args) => run_server(args),
+        Command::Log(command) => run_log(command),
         Command::Agent(args) => run_agent(args),
         Command::Tournament(args) => run_tournament(args),
         Command::Bench(args) => run_bench(args),
@@ -748,6 +768,123 @@ fn play_match(args: MatchArgs) -> ExitCode {
         println!("{}", report.summary());
     }
     ExitCode::SUCCESS
+}
+
+fn run_log(command: LogCommand) -> ExitCode {
+    let (file, json, dump) = match command {
+        LogCommand::Info { file, json } => (file, json, false),
+        LogCommand::Dump { file, json } => (file, json, true),
+    };
+    let name = file.display().to_string();
+    let reader = match ssl::log::open(&file) {
+        Ok(reader) => reader,
+        Err(e) => {
+            eprintln!("error: {name}: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let stdout = std::io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    let mut counts: std::collections::BTreeMap<i32, u64> = Default::default();
+    let (mut first, mut last) = (None, None);
+    let mut failure = None;
+    let mut reader = reader;
+    loop {
+        let record = match reader.next_record() {
+            Ok(Some(record)) => record,
+            Ok(None) => break,
+            Err(e) => {
+                failure = Some(e.to_string());
+                break;
+            }
+        };
+        *counts.entry(record.kind).or_insert(0) += 1;
+        if record.kind != ssl::log::types::INDEX_2021 {
+            first = first.or(Some(record.timestamp_ns));
+            last = Some(record.timestamp_ns);
+        }
+        if dump {
+            let line = if json {
+                let message =
+                    ssl::message_name(record.kind).and_then(|m| ssl::to_json(m, &record.payload));
+                serde_json::json!({
+                    "offset": record.offset,
+                    "timestamp_ns": record.timestamp_ns,
+                    "type": record.kind,
+                    "type_name": ssl::log::type_name(record.kind),
+                    "size": record.payload.len(),
+                    "message": message,
+                })
+                .to_string()
+            } else {
+                format!(
+                    "{:>10} {:>20} {:<32} {:>6}",
+                    record.offset,
+                    record.timestamp_ns,
+                    ssl::log::type_name(record.kind),
+                    record.payload.len()
+                )
+            };
+            if writeln!(out, "{line}").is_err() {
+                return ExitCode::SUCCESS;
+            }
+        }
+    }
+    let truncated = reader.truncated;
+    if !dump {
+        let indexed = std::fs::read(&file)
+            .ok()
+            .and_then(|bytes| ssl::log::read_index(&bytes))
+            .map(|offsets| offsets.len());
+        let span = match (first, last) {
+            (Some(a), Some(b)) => (b - a) as f64 / 1e9,
+            _ => 0.0,
+        };
+        if json {
+            let types: serde_json::Map<String, serde_json::Value> = counts
+                .iter()
+                .map(|(k, n)| (ssl::log::type_name(*k).to_string(), (*n).into()))
+                .collect();
+            let _ = writeln!(
+                out,
+                "{}",
+                serde_json::json!({
+                    "file": name,
+                    "records": counts.values().sum::<u64>(),
+                    "types": types,
+                    "first_timestamp_ns": first,
+                    "last_timestamp_ns": last,
+                    "span_s": span,
+                    "indexed_records": indexed,
+                    "truncated": truncated,
+                    "error": failure,
+                })
+            );
+        } else {
+            let _ = writeln!(
+                out,
+                "{name}: {} records over {span:.3} s",
+                counts.values().sum::<u64>()
+            );
+            for (k, n) in &counts {
+                let _ = writeln!(out, "  {:<32} {n}", ssl::log::type_name(*k));
+            }
+            if let Some(n) = indexed {
+                let _ = writeln!(out, "  indexed: {n} records");
+            }
+            if truncated {
+                let _ = writeln!(out, "  cut short after the last whole record");
+            }
+        }
+    }
+    let _ = out.flush();
+    match failure {
+        Some(e) => {
+            eprintln!("error: {name}: {e}");
+            ExitCode::from(1)
+        }
+        None => ExitCode::SUCCESS,
+    }
 }
 
 fn run_server(args: ServerArgs) -> ExitCode {

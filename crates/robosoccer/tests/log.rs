@@ -1,0 +1,76 @@
+//! `robosoccer log`: SSL log files as a user reads them.
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn vectors(name: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../ssl/tests/vectors")
+        .join(name)
+        .to_str()
+        .unwrap()
+        .to_string()
+}
+
+fn robosoccer(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_robosoccer"))
+        .args(args)
+        .output()
+        .expect("the robosoccer binary runs")
+}
+
+#[test]
+fn log_info_and_dump_read_the_sample_logs() {
+    let out = robosoccer(&["log", "info", "--json", &vectors("sample_indexed.log")]);
+    assert!(out.status.success());
+    let info: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(info["records"], 6);
+    assert_eq!(info["types"]["MESSAGE_SSL_VISION_2014"], 3);
+    assert_eq!(info["indexed_records"], 5);
+    assert_eq!(info["truncated"], false);
+    let out = robosoccer(&["log", "dump", "--json", &vectors("sample.log")]);
+    assert!(out.status.success());
+    let lines: Vec<Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 5);
+    assert_eq!(lines[2]["type_name"], "MESSAGE_SSL_REFBOX_2013");
+    assert_eq!(lines[2]["message"]["command"], "FORCE_START");
+    assert_eq!(lines[1]["message"]["detection"]["frame_number"], 1001);
+}
+
+#[test]
+fn corrupt_logs_are_reported_without_a_panic() {
+    let dir = std::env::temp_dir().join(format!("robosoccer-logs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sample = std::fs::read(vectors("sample.log")).unwrap();
+    // Cut short: the whole records before the cut are read.
+    let cut = dir.join("cut.log");
+    std::fs::write(&cut, &sample[..1000]).unwrap();
+    let out = robosoccer(&["log", "info", "--json", cut.to_str().unwrap()]);
+    assert!(out.status.success());
+    let info: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        (info["records"].as_u64(), info["truncated"].as_bool()),
+        (Some(2), Some(true))
+    );
+    // A record claiming a huge size: reported with its offset, exit 1.
+    let mut huge = sample.clone();
+    huge[670 + 12..670 + 16].copy_from_slice(&i32::MAX.to_be_bytes());
+    let path = dir.join("huge.log");
+    std::fs::write(&path, &huge).unwrap();
+    let out = robosoccer(&["log", "dump", path.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("byte 670") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 1);
+    // Not a log at all.
+    let out = robosoccer(&["log", "info", env!("CARGO_MANIFEST_DIR")]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
+}

@@ -1,0 +1,47 @@
+//! The RoboCup Small Size League protocols (`shared/ssl-protocol`): our own protobuf
+//! definitions, compiled by prost through protox, and SSL log files.
+//!
+//! # Layout
+//!
+//! - [`proto`]: every message of the vision (detection, geometry, wrapper), tracked
+//!   vision, referee, grSim and simulation protocols, proto2 semantics kept (required
+//!   fields always encoded, optional fields with presence).
+//! - [`log`]: reading and writing SSL log files (plain or gzip, with the optional index).
+
+pub mod log;
+
+/// The generated messages, in the package `ssl` (upstream names have no package; package
+/// names never appear on the wire).
+pub mod proto {
+    #![allow(clippy::all, missing_docs, non_camel_case_types)]
+    include!(concat!(env!("OUT_DIR"), "/ssl.rs"));
+}
+
+/// The encoded descriptor set of our definitions (for reflection in tests and tools).
+pub const DESCRIPTORS: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/ssl_descriptors.bin"));
+
+/// The message type a log record of `kind` carries (full name in our package).
+pub fn message_name(kind: i32) -> Option<&'static str> {
+    match kind {
+        log::types::REFBOX_2013 => Some("ssl.Referee"),
+        log::types::VISION_2014 => Some("ssl.SSL_WrapperPacket"),
+        log::types::VISION_TRACKER_2020 => Some("ssl.TrackerWrapperPacket"),
+        _ => None,
+    }
+}
+
+/// Decodes `payload` as the message `name` (e.g. `ssl.Referee`) into protobuf JSON with
+/// the proto field names, as `MessageToDict(..., preserving_proto_field_name=True)`
+/// prints it. `None` when the bytes are not such a message.
+pub fn to_json(name: &str, payload: &[u8]) -> Option<serde_json::Value> {
+    use prost_reflect::{DescriptorPool, DynamicMessage, SerializeOptions};
+    let pool = DescriptorPool::decode(DESCRIPTORS).ok()?;
+    let descriptor = pool.get_message_by_name(name)?;
+    let message = DynamicMessage::decode(descriptor, payload).ok()?;
+    let options = SerializeOptions::new().use_proto_field_name(true);
+    let mut serializer = serde_json::Serializer::new(Vec::new());
+    message
+        .serialize_with_options(&mut serializer, &options)
+        .ok()?;
+    serde_json::from_slice(&serializer.into_inner()).ok()
+}
