@@ -15,6 +15,7 @@
 //!   (`robosoccer vision`).
 //! - [`figures`]: the skills drawn as the paper's Figures 3 to 5 (`robosoccer plot`).
 //! - [`bench`]: whole-pipeline speed figures (`robosoccer bench`).
+//! - [`ssl_log`]: our matches written as SSL log files (`robosoccer match --log`).
 //! - [`tournament`]: many seeded matches in parallel, standings with confidence
 //!   intervals, shards and their merging (`robosoccer tournament`).
 
@@ -25,6 +26,7 @@ pub mod figures;
 pub mod game;
 pub mod report;
 pub mod scenario;
+pub mod ssl_log;
 pub mod tournament;
 pub mod track;
 

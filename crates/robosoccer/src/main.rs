@@ -301,8 +301,12 @@ enum VisionCommand {
 
 #[derive(Args)]
 struct TrackArgs {
-    /// Detection frames, one JSON object per line (`-` for standard input).
+    /// Detection frames, one JSON object per line (`-` for standard input), or with
+    /// --log an SSL log file.
     input: PathBuf,
+    /// The input is an SSL log file (plain or gzip): its vision records are tracked.
+    #[arg(long)]
+    log: bool,
     /// Predict the ball this many seconds ahead.
     #[arg(long, value_name = "SECONDS", default_value_t = 0.5, value_parser = parse_horizon)]
     predict: f64,
@@ -434,6 +438,10 @@ struct MatchArgs {
     /// `robosoccer track`; `detections` perception).
     #[arg(long, value_name = "FILE")]
     detections_out: Option<PathBuf>,
+    /// Write the match as an SSL log file: vision (type 4) every frame, referee (type 3)
+    /// ten times a second (`robosoccer log`, the SSL log tools).
+    #[arg(long, value_name = "FILE")]
+    log: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -719,6 +727,23 @@ fn play_match(args: MatchArgs) -> ExitCode {
         },
         None => None,
     };
+    let mut ssl_log = match &args.log {
+        Some(path) => match File::create(path) {
+            Ok(file) => match robosoccer::ssl_log::SslLog::new(BufWriter::new(file)) {
+                Ok(log) => Some((path.clone(), log)),
+                Err(e) => {
+                    eprintln!("error: cannot write {}: {e}", path.display());
+                    return ExitCode::from(2);
+                }
+            },
+            Err(e) => {
+                eprintln!("error: cannot write {}: {e}", path.display());
+                return ExitCode::from(2);
+            }
+        },
+        None => None,
+    };
+    let mut log_error = None;
     let mut write_error = None;
     let game = match Match::new(config) {
         Ok(game) => game,
@@ -747,6 +772,11 @@ fn play_match(args: MatchArgs) -> ExitCode {
                 write_error = Some(e);
             }
         }
+        if let (Some((_, log)), None) = (&mut ssl_log, &log_error) {
+            if let Err(e) = log.record(game) {
+                log_error = Some(e);
+            }
+        }
         let t = game.time();
         if !shown && started.elapsed().as_secs_f64() > 1.0 {
             bar.set_draw_target(ProgressDrawTarget::stderr());
@@ -758,6 +788,12 @@ fn play_match(args: MatchArgs) -> ExitCode {
     bar.finish_and_clear();
     if let Some((path, mut out)) = detections_out {
         if let Some(e) = write_error.or_else(|| out.flush().err()) {
+            eprintln!("error: writing {}: {e}", path.display());
+            return ExitCode::from(1);
+        }
+    }
+    if let Some((path, log)) = ssl_log {
+        if let Some(e) = log_error.or_else(|| log.finish().and_then(|mut w| w.flush()).err()) {
             eprintln!("error: writing {}: {e}", path.display());
             return ExitCode::from(1);
         }
@@ -1086,7 +1122,20 @@ fn run_track(args: TrackArgs) -> ExitCode {
         ..TrackerConfig::for_profile(&profile)
     };
     let name = args.input.display().to_string();
-    let reader: Box<dyn BufRead> = if name == "-" {
+    let log = if args.log {
+        match ssl::log::open(&args.input) {
+            Ok(log) => Some(log),
+            Err(e) => {
+                eprintln!("error: {name}: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    } else {
+        None
+    };
+    let reader: Box<dyn BufRead> = if log.is_some() {
+        Box::new(std::io::empty())
+    } else if name == "-" {
         Box::new(std::io::stdin().lock())
     } else {
         match File::open(&args.input) {
@@ -1101,7 +1150,7 @@ fn run_track(args: TrackArgs) -> ExitCode {
     let mut out = BufWriter::new(stdout.lock());
     let mut broken_pipe = false;
     let per_team = args.robots.unwrap_or(profile.robots_per_team);
-    let result = track::track_lines(reader, &profile, config, args.predict, per_team, |frame| {
+    let mut emit = |frame: &track::TrackedFrame| {
         let line = if args.json {
             serde_json::to_string(frame).unwrap_or_default()
         } else {
@@ -1110,7 +1159,18 @@ fn run_track(args: TrackArgs) -> ExitCode {
         if !broken_pipe && writeln!(out, "{line}").is_err() {
             broken_pipe = true;
         }
-    });
+    };
+    let result = match log {
+        Some(log) => track::track_frames(
+            track::log_frames(log),
+            &profile,
+            config,
+            args.predict,
+            per_team,
+            &mut emit,
+        ),
+        None => track::track_lines(reader, &profile, config, args.predict, per_team, &mut emit),
+    };
     let _ = out.flush();
     match result {
         Ok(skipped) if skipped.is_empty() => ExitCode::SUCCESS,
@@ -1118,7 +1178,8 @@ fn run_track(args: TrackArgs) -> ExitCode {
             for s in &skipped {
                 eprintln!("{name}:{}: skipped: {}", s.line, s.reason);
             }
-            eprintln!("{name}: {} line(s) skipped", skipped.len());
+            let what = if args.log { "record" } else { "line" };
+            eprintln!("{name}: {} {what}(s) skipped", skipped.len());
             ExitCode::from(1)
         }
         Err(e) => {

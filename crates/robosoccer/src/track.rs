@@ -118,9 +118,7 @@ impl TrackedFrame {
 }
 
 /// Checks one input line and returns the frame, or why it cannot be used.
-fn parse_frame(text: &str, last_t: Option<f64>) -> Result<DetectionFrame, String> {
-    let frame: DetectionFrame =
-        serde_json::from_str(text).map_err(|e| format!("not a detection frame: {e}"))?;
+fn check_frame(frame: DetectionFrame, last_t: Option<f64>) -> Result<DetectionFrame, String> {
     if !frame.t.is_finite() {
         return Err("time is not a finite number".into());
     }
@@ -150,24 +148,100 @@ pub fn track_lines(
     config: TrackerConfig,
     predict: f64,
     robots_per_team: usize,
+    emit: impl FnMut(&TrackedFrame),
+) -> std::io::Result<Vec<SkippedLine>> {
+    let frames = input
+        .lines()
+        .enumerate()
+        .filter_map(|(index, line)| match line {
+            Ok(line) if line.trim().is_empty() => None,
+            Ok(line) => Some(Ok((
+                index + 1,
+                serde_json::from_str::<DetectionFrame>(&line)
+                    .map_err(|e| format!("not a detection frame: {e}")),
+            ))),
+            Err(e) => Some(Err(e)),
+        });
+    track_frames(frames, profile, config, predict, robots_per_team, emit)
+}
+
+/// The detection frames of an SSL log's vision records, numbered by record (1 = the
+/// first record); other records are passed over.
+pub fn log_frames<R: std::io::Read>(
+    log: ssl::log::LogReader<R>,
+) -> impl Iterator<Item = std::io::Result<(usize, Result<DetectionFrame, String>)>> {
+    use ssl::prost::Message;
+    log.enumerate().filter_map(|(index, record)| {
+        let record = match record {
+            Ok(record) => record,
+            Err(ssl::log::LogError::Io(e)) => return Some(Err(e)),
+            Err(e) => return Some(Ok((index + 1, Err(e.to_string())))),
+        };
+        if record.kind != ssl::log::types::VISION_2014 {
+            return None;
+        }
+        let frame = ssl::proto::SslWrapperPacket::decode(&record.payload[..])
+            .map_err(|e| format!("not an SSL_WrapperPacket: {e}"))
+            .and_then(|packet| packet.detection.ok_or_else(|| "no detection".to_string()));
+        match frame {
+            // Geometry-only packets are no frames.
+            Err(reason) if reason == "no detection" => None,
+            Err(reason) => Some(Ok((index + 1, Err(reason)))),
+            Ok(d) => {
+                let robot = |team: field::TeamColor| {
+                    move |r: &ssl::proto::SslDetectionRobot| field::RobotDetection {
+                        team,
+                        x: r.x as f64,
+                        y: r.y as f64,
+                        orientation_rad: r.orientation.map(|o| o as f64),
+                    }
+                };
+                let mut robots: Vec<field::RobotDetection> = d
+                    .robots_blue
+                    .iter()
+                    .map(robot(field::TeamColor::Blue))
+                    .collect();
+                robots.extend(d.robots_yellow.iter().map(robot(field::TeamColor::Yellow)));
+                Some(Ok((
+                    index + 1,
+                    Ok(DetectionFrame {
+                        t: d.t_capture,
+                        balls: d
+                            .balls
+                            .iter()
+                            .map(|b| field::BallDetection {
+                                x: b.x as f64,
+                                y: b.y as f64,
+                            })
+                            .collect(),
+                        robots,
+                    }),
+                )))
+            }
+        }
+    })
+}
+
+/// Tracks numbered frames (a parse failure is skipped with its reason), calling `emit`
+/// with each tracked frame; returns what was skipped.
+pub fn track_frames(
+    frames: impl Iterator<Item = std::io::Result<(usize, Result<DetectionFrame, String>)>>,
+    profile: &Profile,
+    config: TrackerConfig,
+    predict: f64,
+    robots_per_team: usize,
     mut emit: impl FnMut(&TrackedFrame),
 ) -> std::io::Result<Vec<SkippedLine>> {
     let mut tracker = Tracker::observer(profile, config);
     let mut skipped = Vec::new();
     let mut last_t = None;
     let mut opening: Vec<DetectionFrame> = Vec::new();
-    for (index, line) in input.lines().enumerate() {
-        let line = line?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let frame = match parse_frame(&line, last_t) {
+    for item in frames {
+        let (line, parsed) = item?;
+        let frame = match parsed.and_then(|frame| check_frame(frame, last_t)) {
             Ok(frame) => frame,
             Err(reason) => {
-                skipped.push(SkippedLine {
-                    line: index + 1,
-                    reason,
-                });
+                skipped.push(SkippedLine { line, reason });
                 continue;
             }
         };

@@ -74,3 +74,58 @@ fn corrupt_logs_are_reported_without_a_panic() {
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
 }
+
+#[test]
+fn a_match_written_as_an_ssl_log_reads_back_and_tracks() {
+    let dir = std::env::temp_dir().join(format!("robosoccer-matchlog-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("match.log");
+    let path = path.to_str().unwrap();
+    let args = [
+        "match",
+        "--home",
+        "cmunited",
+        "--away",
+        "chaser",
+        "--duration",
+        "10",
+        "--log",
+        path,
+    ];
+    assert!(robosoccer(&args).status.success());
+    let first = std::fs::read(path).unwrap();
+    // The same seed writes the same file.
+    assert!(robosoccer(&args).status.success());
+    assert_eq!(std::fs::read(path).unwrap(), first);
+    let out = robosoccer(&["log", "info", "--json", path]);
+    let info: Value = serde_json::from_slice(&out.stdout).unwrap();
+    // 300 camera frames, a referee message every third.
+    assert_eq!(info["types"]["MESSAGE_SSL_VISION_2014"], 300);
+    assert_eq!(info["types"]["MESSAGE_SSL_REFBOX_2013"], 100);
+    let out = robosoccer(&["log", "dump", "--json", path]);
+    let lines: Vec<Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(
+        lines[0]["message"]["geometry"]["field"]["field_length"],
+        2740
+    );
+    let referee = lines.iter().find(|l| l["type"] == 3).unwrap();
+    assert_eq!(referee["message"]["blue"]["name"], "cmunited");
+    // Tracked from the log: ten robots and the ball, every frame.
+    let out = robosoccer(&["track", "--log", "--json", path]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let frames: Vec<Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(frames.len(), 300);
+    let last = frames.last().unwrap();
+    assert_eq!(last["robots"].as_array().unwrap().len(), 10);
+    assert!(last["ball"].is_object());
+}

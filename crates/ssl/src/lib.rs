@@ -10,6 +10,9 @@
 
 pub mod log;
 
+/// The protobuf runtime the messages are built on (for `Message::encode_to_vec`).
+pub use prost;
+
 /// The generated messages, in the package `ssl` (upstream names have no package; package
 /// names never appear on the wire).
 pub mod proto {
