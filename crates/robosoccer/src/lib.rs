@@ -16,6 +16,8 @@
 //! - [`figures`]: the skills drawn as the paper's Figures 3 to 5 (`robosoccer plot`).
 //! - [`bench`]: whole-pipeline speed figures (`robosoccer bench`).
 //! - [`ssl_log`]: our matches written as SSL log files (`robosoccer match --log`).
+//! - [`ssl_sim`]: our simulator as an SSL simulator for others (`robosoccer sim --serve`).
+//! - [`ssl_play`]: a team as an SSL client (`robosoccer play`).
 //! - [`tournament`]: many seeded matches in parallel, standings with confidence
 //!   intervals, shards and their merging (`robosoccer tournament`).
 
@@ -27,6 +29,8 @@ pub mod game;
 pub mod report;
 pub mod scenario;
 pub mod ssl_log;
+pub mod ssl_play;
+pub mod ssl_sim;
 pub mod tournament;
 pub mod track;
 

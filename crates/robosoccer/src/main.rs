@@ -45,6 +45,11 @@ enum Command {
     Scenario(ScenarioArgs),
     /// Draw one trial of a skill as the paper's figures do.
     Plot(PlotArgs),
+    /// Our simulator as an SSL simulator for other software (`sim --serve`).
+    Sim(SimArgs),
+    /// A team as an SSL client: SSL vision and referee in, robot commands to an SSL
+    /// simulator (grSim, the ER-Force simulator, `robosoccer sim --serve`).
+    Play(PlayArgs2),
     /// Read SSL log files (plain or gzip): `log info FILE`, `log dump FILE`.
     #[command(subcommand)]
     Log(LogCommand),
@@ -56,6 +61,74 @@ enum Command {
     /// Play many seeded matches against one or more opponents, in parallel, and report
     /// the standings (`tournament merge FILES...` adds up shard reports).
     Tournament(TournamentArgs),
+}
+
+#[derive(Args)]
+struct SimArgs {
+    /// Serve: publish SSL vision and referee, take RobotControl (required: the only mode).
+    #[arg(long, required = true)]
+    serve: bool,
+    #[arg(long, default_value = "robocup97", value_parser = PossibleValuesParser::new(FieldProfile::NAMES))]
+    field: String,
+    #[arg(long, default_value_t = 1, value_parser = parse_seed)]
+    seed: u64,
+    /// Match length in seconds (default: the profile's).
+    #[arg(long, value_parser = parse_duration)]
+    duration: Option<f64>,
+    /// Where detections go: a multicast group or unicast addresses, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "224.5.23.2:10020")]
+    vision_to: Vec<SocketAddr>,
+    /// Where the referee's messages go, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "224.5.23.1:10003")]
+    referee_to: Vec<SocketAddr>,
+    /// Where blue's and yellow's RobotControl are received.
+    #[arg(long, default_value = "127.0.0.1:10301")]
+    blue_control: SocketAddr,
+    #[arg(long, default_value = "127.0.0.1:10302")]
+    yellow_control: SocketAddr,
+    /// Simulated seconds per wall second.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_positive)]
+    speed: f64,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SimulatorArg {
+    /// The SSL simulation protocol (ER-Force simulator, grSim, `sim --serve`).
+    SslSim,
+    /// grSim's own packets.
+    Grsim,
+}
+
+#[derive(Args)]
+struct PlayArgs2 {
+    #[arg(long, value_parser = PossibleValuesParser::new(["blue", "yellow"]))]
+    team: String,
+    #[arg(long, default_value = "cmunited", value_parser = PossibleValuesParser::new(team::TEAM_NAMES))]
+    team_name: String,
+    /// SSL vision (SSL_WrapperPacket), multicast group or unicast address to bind.
+    #[arg(long, default_value = "224.5.23.2:10006")]
+    vision: SocketAddr,
+    /// The game controller's Referee stream; without one, plays as after FORCE_START.
+    #[arg(long)]
+    referee: Option<SocketAddr>,
+    /// Where the robot commands go (default: the simulator's port for the team).
+    #[arg(long)]
+    commands: Option<SocketAddr>,
+    #[arg(long, value_enum, default_value = "ssl-sim")]
+    simulator: SimulatorArg,
+    /// The field until the vision's geometry says otherwise.
+    #[arg(long, default_value = "robocup97", value_parser = PossibleValuesParser::new(FieldProfile::NAMES))]
+    field: String,
+    /// Stop after this many seconds of vision time.
+    #[arg(long, value_parser = parse_duration)]
+    duration: Option<f64>,
+    /// Ideas switched off (cmunited).
+    #[arg(long, value_name = "LIST", default_value = "", value_parser = parse_ablations)]
+    without: Ablations,
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Subcommand)]
@@ -588,6 +661,8 @@ fn main() -> ExitCode {
         Command::Match(args) => play_match(args),
         Command::Server(args) => run_server(args),
         Command::Log(command) => run_log(command),
+        Command::Sim(args) => run_sim(args),
+        Command::Play(args) => run_play(args),
         Command::Agent(args) => run_agent(args),
         Command::Tournament(args) => run_tournament(args),
         Command::Bench(args) => run_bench(args),
@@ -804,6 +879,104 @@ fn play_match(args: MatchArgs) -> ExitCode {
         println!("{}", report.summary());
     }
     ExitCode::SUCCESS
+}
+
+fn run_sim(args: SimArgs) -> ExitCode {
+    let field: FieldProfile = match args.field.parse() {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let config = robosoccer::ssl_sim::ServeConfig {
+        field,
+        seed: args.seed,
+        vision_to: args.vision_to,
+        referee_to: args.referee_to,
+        control: [args.blue_control, args.yellow_control],
+        speed: args.speed,
+        duration: args.duration,
+        noise: sim::DetectionNoise::default(),
+    };
+    match robosoccer::ssl_sim::serve(&config) {
+        Ok(report) => {
+            if args.json {
+                println!("{}", serde_json::to_string(&report).unwrap_or_default());
+            } else {
+                println!(
+                    "served {} frames; blue {} - {} yellow; commands applied: blue {}, yellow {}; {} bad datagrams",
+                    report.frames, report.score[0], report.score[1], report.commands[0], report.commands[1], report.bad_datagrams
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run_play(args: PlayArgs2) -> ExitCode {
+    let field: FieldProfile = match args.field.parse() {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let team = if args.team == "blue" {
+        field::TeamColor::Blue
+    } else {
+        field::TeamColor::Yellow
+    };
+    let simulator = match args.simulator {
+        SimulatorArg::SslSim => robosoccer::ssl_play::SimulatorKind::SslSim,
+        SimulatorArg::Grsim => robosoccer::ssl_play::SimulatorKind::Grsim,
+    };
+    let default_port = match (simulator, team) {
+        (robosoccer::ssl_play::SimulatorKind::Grsim, _) => 20011,
+        (_, field::TeamColor::Blue) => 10301,
+        (_, field::TeamColor::Yellow) => 10302,
+    };
+    if args.referee.is_none() {
+        eprintln!("no referee stream (--referee): playing as after FORCE_START");
+    }
+    let config = robosoccer::ssl_play::PlayConfig {
+        team,
+        team_name: args.team_name,
+        options: TeamOptions {
+            without: args.without,
+            agreement: None,
+        },
+        vision: args.vision,
+        referee: args.referee,
+        commands: args
+            .commands
+            .unwrap_or(SocketAddr::from(([127, 0, 0, 1], default_port))),
+        simulator,
+        field,
+        duration: args.duration,
+        vision_timeout: std::time::Duration::from_secs(5),
+    };
+    match robosoccer::ssl_play::play(&config) {
+        Ok(report) => {
+            if args.json {
+                println!("{}", serde_json::to_string(&report).unwrap_or_default());
+            } else {
+                println!(
+                    "{} vision packets ({:.1} Hz), {} referee packets, {} robot commands sent, field {}",
+                    report.vision_packets, report.vision_rate_hz, report.referee_packets, report.commands_sent, report.field
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
 }
 
 fn run_log(command: LogCommand) -> ExitCode {

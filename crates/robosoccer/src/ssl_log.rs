@@ -170,44 +170,15 @@ impl<W: Write> SslLog<W> {
             self.command_counter += 1;
             self.last_goals = goals;
         }
-        let team = |color: TeamColor, name: &str| proto::referee::TeamInfo {
-            name: name.to_string(),
-            score: r.score(color),
-            red_cards: 0,
-            yellow_card_times: Vec::new(),
-            yellow_cards: 0,
-            timeouts: 0,
-            timeout_time: 0,
-            goalkeeper: 0,
-            ..Default::default()
-        };
-        let t = game.time();
-        let half = r.half_duration();
-        let second_half = t >= half;
-        let stage = if t >= game.duration() {
-            proto::referee::Stage::PostGame
-        } else if second_half {
-            proto::referee::Stage::NormalSecondHalf
-        } else {
-            proto::referee::Stage::NormalFirstHalf
-        };
-        let left = if second_half {
-            game.duration() - t
-        } else {
-            half - t
-        };
-        proto::Referee {
-            packet_timestamp: micros(t),
-            stage: stage as i32,
-            stage_time_left: Some((left.max(0.0) * 1e6) as i64),
-            command: proto::referee::Command::ForceStart as i32,
-            command_counter: self.command_counter,
-            command_timestamp: micros(t),
-            yellow: team(TeamColor::Yellow, game.team_name(TeamColor::Yellow)),
-            blue: team(TeamColor::Blue, game.team_name(TeamColor::Blue)),
-            blue_team_on_positive_half: Some(r.attack_sign(TeamColor::Blue) < 0.0),
-            ..Default::default()
-        }
+        referee_message(
+            r,
+            game.time(),
+            [
+                game.team_name(TeamColor::Blue),
+                game.team_name(TeamColor::Yellow),
+            ],
+            self.command_counter,
+        )
     }
 
     pub fn finish(self) -> std::io::Result<W> {
@@ -233,5 +204,52 @@ fn truth_frame(game: &Match) -> DetectionFrame {
                 orientation_rad: Some(r.pose.heading),
             })
             .collect(),
+    }
+}
+
+/// The embedded referee's state at `t` as an SSL Referee message (FORCE_START while
+/// playing; `names` are blue's and yellow's).
+pub fn referee_message(
+    r: &sim::Referee,
+    t: f64,
+    names: [&str; 2],
+    command_counter: u32,
+) -> proto::Referee {
+    let team = |color: TeamColor, name: &str| proto::referee::TeamInfo {
+        name: name.to_string(),
+        score: r.score(color),
+        red_cards: 0,
+        yellow_card_times: Vec::new(),
+        yellow_cards: 0,
+        timeouts: 0,
+        timeout_time: 0,
+        goalkeeper: 0,
+        ..Default::default()
+    };
+    let half = r.half_duration();
+    let second_half = t >= half;
+    let stage = if t >= r.duration() {
+        proto::referee::Stage::PostGame
+    } else if second_half {
+        proto::referee::Stage::NormalSecondHalf
+    } else {
+        proto::referee::Stage::NormalFirstHalf
+    };
+    let left = if second_half {
+        r.duration() - t
+    } else {
+        half - t
+    };
+    proto::Referee {
+        packet_timestamp: micros(t),
+        stage: stage as i32,
+        stage_time_left: Some((left.max(0.0) * 1e6) as i64),
+        command: proto::referee::Command::ForceStart as i32,
+        command_counter,
+        command_timestamp: micros(t),
+        yellow: team(TeamColor::Yellow, names[1]),
+        blue: team(TeamColor::Blue, names[0]),
+        blue_team_on_positive_half: Some(r.attack_sign(TeamColor::Blue) < 0.0),
+        ..Default::default()
     }
 }

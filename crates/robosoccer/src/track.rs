@@ -187,39 +187,39 @@ pub fn log_frames<R: std::io::Read>(
             // Geometry-only packets are no frames.
             Err(reason) if reason == "no detection" => None,
             Err(reason) => Some(Ok((index + 1, Err(reason)))),
-            Ok(d) => {
-                let robot = |team: field::TeamColor| {
-                    move |r: &ssl::proto::SslDetectionRobot| field::RobotDetection {
-                        team,
-                        x: r.x as f64,
-                        y: r.y as f64,
-                        orientation_rad: r.orientation.map(|o| o as f64),
-                    }
-                };
-                let mut robots: Vec<field::RobotDetection> = d
-                    .robots_blue
-                    .iter()
-                    .map(robot(field::TeamColor::Blue))
-                    .collect();
-                robots.extend(d.robots_yellow.iter().map(robot(field::TeamColor::Yellow)));
-                Some(Ok((
-                    index + 1,
-                    Ok(DetectionFrame {
-                        t: d.t_capture,
-                        balls: d
-                            .balls
-                            .iter()
-                            .map(|b| field::BallDetection {
-                                x: b.x as f64,
-                                y: b.y as f64,
-                            })
-                            .collect(),
-                        robots,
-                    }),
-                )))
-            }
+            Ok(d) => Some(Ok((index + 1, Ok(detection_frame_of(&d, d.t_capture))))),
         }
     })
+}
+
+/// An SSL detection frame as ours, at time `t`.
+pub fn detection_frame_of(d: &ssl::proto::SslDetectionFrame, t: f64) -> DetectionFrame {
+    let robot = |team: field::TeamColor| {
+        move |r: &ssl::proto::SslDetectionRobot| field::RobotDetection {
+            team,
+            x: r.x as f64,
+            y: r.y as f64,
+            orientation_rad: r.orientation.map(|o| o as f64),
+        }
+    };
+    let mut robots: Vec<field::RobotDetection> = d
+        .robots_blue
+        .iter()
+        .map(robot(field::TeamColor::Blue))
+        .collect();
+    robots.extend(d.robots_yellow.iter().map(robot(field::TeamColor::Yellow)));
+    DetectionFrame {
+        t,
+        balls: d
+            .balls
+            .iter()
+            .map(|b| field::BallDetection {
+                x: b.x as f64,
+                y: b.y as f64,
+            })
+            .collect(),
+        robots,
+    }
 }
 
 /// Tracks numbered frames (a parse failure is skipped with its reason), calling `emit`
@@ -278,7 +278,7 @@ pub fn track_frames(
 /// spurious detections land somewhere new every frame: for each team, the `per_team`
 /// detections of the first two frames found again closest, in the most frames, are the
 /// robots; the ball likewise.
-fn start_positions(
+pub(crate) fn start_positions(
     frames: &[DetectionFrame],
     per_team: usize,
 ) -> (Vec<(RobotId, Pose)>, Option<Vec2>) {

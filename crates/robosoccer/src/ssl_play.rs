@@ -1,0 +1,239 @@
+//! A team as an SSL client (`robosoccer play`): vision from an `SSL_WrapperPacket` stream,
+//! the referee from the game controller's stream, one brain per robot, and commands to a
+//! simulator as the simulation protocol's local velocity (forward, left = 0, angular: the
+//! differential drive still obeys its non-holonomic constraint) or as grSim packets.
+
+use crate::track::start_positions;
+use field::{DetectionFrame, FieldProfile, RobotCommand, TeamColor};
+use serde::Serialize;
+use ssl::prost::Message;
+use ssl::proto;
+use std::net::SocketAddr;
+use std::time::{Duration, Instant};
+use team::{team_by_name, Brain, TeamOptions};
+use tracking::{Situation, Tracker, TrackerConfig};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SimulatorKind {
+    /// The SSL simulation protocol (RobotControl on the team's control port).
+    SslSim,
+    /// grSim's own packets (grSim_Packet on 20011).
+    Grsim,
+}
+
+#[derive(Debug, Clone)]
+pub struct PlayConfig {
+    pub team: TeamColor,
+    pub team_name: String,
+    pub options: TeamOptions,
+    pub vision: SocketAddr,
+    pub referee: Option<SocketAddr>,
+    pub commands: SocketAddr,
+    pub simulator: SimulatorKind,
+    /// The field until the vision's geometry says otherwise.
+    pub field: FieldProfile,
+    /// Stop after this many seconds of vision time (tests); play on when `None`.
+    pub duration: Option<f64>,
+    /// Stop when no vision came for this long.
+    pub vision_timeout: Duration,
+}
+
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct PlayReport {
+    pub vision_packets: u64,
+    pub bad_packets: u64,
+    pub referee_packets: u64,
+    pub commands_sent: u64,
+    /// Detection frames per second of vision time.
+    pub vision_rate_hz: f64,
+    pub field: String,
+    /// True when no referee stream was heard (played as after FORCE_START).
+    pub no_referee: bool,
+}
+
+/// The field profile whose size the geometry gives, if any.
+fn profile_of(geometry: &proto::SslGeometryData) -> Option<FieldProfile> {
+    let length = geometry.field.field_length as f64;
+    FieldProfile::ALL
+        .into_iter()
+        .find(|p| (p.profile().field.length - length).abs() < 1.0)
+}
+
+/// (v mm/s, omega rad/s) of a command.
+fn velocity(command: RobotCommand, wheel_base: f64) -> (f64, f64) {
+    match command {
+        RobotCommand::Velocity { v, omega } => (v, omega),
+        RobotCommand::Wheels { left, right } => ((left + right) / 2.0, (right - left) / wheel_base),
+    }
+}
+
+/// Plays until the vision stops (or `duration` is reached).
+pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
+    let vision = ssl::net::receiver(config.vision, None)?;
+    let referee = match config.referee {
+        Some(addr) => Some(ssl::net::receiver(addr, None)?),
+        None => None,
+    };
+    let out = ssl::net::sender(config.commands, None, 1)?;
+    let mut field = config.field;
+    let mut profile = field.profile();
+    let built = team_by_name(&config.team_name, &config.options)
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e.to_string()))?;
+    let mut brains: Vec<Box<dyn Brain>> = (0..profile.robots_per_team)
+        .map(|n| built.brain(n as u8, &profile))
+        .collect();
+    let mut tracker = Tracker::new(config.team, &profile, TrackerConfig::for_profile(&profile));
+    let mut opening: Vec<DetectionFrame> = Vec::new();
+    let mut report = PlayReport {
+        no_referee: true,
+        ..PlayReport::default()
+    };
+    let mut buf = vec![0u8; 65_536];
+    let (mut first_t, mut last_t) = (None, 0.0);
+    let mut last_vision = Instant::now();
+    let mut attack_sign = 1.0;
+    let mut situation = Situation::default();
+    let mut halted = false;
+    loop {
+        // The referee first: sides, score, and whether to stop.
+        if let Some(socket) = &referee {
+            while let Some((len, _)) = ssl::net::receive(socket, &mut buf, Duration::ZERO)? {
+                let Ok(r) = proto::Referee::decode(&buf[..len]) else {
+                    report.bad_packets += 1;
+                    continue;
+                };
+                report.referee_packets += 1;
+                report.no_referee = false;
+                let blue_on_positive = r.blue_team_on_positive_half.unwrap_or(false);
+                let ours_on_positive = (config.team == TeamColor::Blue) == blue_on_positive;
+                attack_sign = if ours_on_positive { -1.0 } else { 1.0 };
+                let (ours, theirs) = match config.team {
+                    TeamColor::Blue => (&r.blue, &r.yellow),
+                    TeamColor::Yellow => (&r.yellow, &r.blue),
+                };
+                situation = Situation {
+                    our_goals: ours.score,
+                    their_goals: theirs.score,
+                    time_left: r.stage_time_left.map(|us| us.max(0) as f64 / 1e6),
+                };
+                use proto::referee::Command;
+                halted = matches!(r.command(), Command::Halt | Command::Stop);
+            }
+        }
+        let Some((len, _)) = ssl::net::receive(&vision, &mut buf, Duration::from_millis(50))?
+        else {
+            if last_vision.elapsed() > config.vision_timeout {
+                break;
+            }
+            continue;
+        };
+        last_vision = Instant::now();
+        let Ok(packet) = proto::SslWrapperPacket::decode(&buf[..len]) else {
+            report.bad_packets += 1;
+            continue;
+        };
+        if let Some(g) = &packet.geometry {
+            if let Some(p) = profile_of(g) {
+                if p != field {
+                    field = p;
+                    profile = field.profile();
+                    brains = (0..profile.robots_per_team)
+                        .map(|n| built.brain(n as u8, &profile))
+                        .collect();
+                    tracker =
+                        Tracker::new(config.team, &profile, TrackerConfig::for_profile(&profile));
+                    opening.clear();
+                }
+            }
+        }
+        let Some(d) = packet.detection else {
+            continue;
+        };
+        report.vision_packets += 1;
+        let t0 = *first_t.get_or_insert(d.t_capture);
+        let t = d.t_capture - t0;
+        if t < last_t {
+            continue;
+        }
+        last_t = t;
+        let frame = crate::track::detection_frame_of(&d, t);
+        if opening.len() < 5 {
+            opening.push(frame);
+            if opening.len() == 5 {
+                let (start, ball) = start_positions(&opening, profile.robots_per_team);
+                tracker.reset(opening[0].t, &start, ball);
+            }
+            continue;
+        }
+        let mut model = tracker.update(&frame, attack_sign);
+        model.situation = situation;
+        let mut commands = Vec::new();
+        for (n, brain) in brains.iter_mut().enumerate() {
+            let command = if halted {
+                brain.decide(&model);
+                RobotCommand::STOP
+            } else {
+                brain.decide(&model)
+            };
+            let (v, omega) = velocity(command, profile.robot.wheel_base);
+            commands.push((n as u32, v / 1000.0, omega));
+        }
+        let bytes = match config.simulator {
+            SimulatorKind::SslSim => proto::RobotControl {
+                robot_commands: commands
+                    .iter()
+                    .map(|&(id, forward, angular)| proto::RobotCommand {
+                        id,
+                        move_command: Some(proto::RobotMoveCommand {
+                            command: Some(proto::robot_move_command::Command::LocalVelocity(
+                                proto::MoveLocalVelocity {
+                                    forward: forward as f32,
+                                    left: 0.0,
+                                    angular: angular as f32,
+                                },
+                            )),
+                        }),
+                        kick_speed: None,
+                        kick_angle: None,
+                        dribbler_speed: None,
+                    })
+                    .collect(),
+            }
+            .encode_to_vec(),
+            SimulatorKind::Grsim => proto::GrSimPacket {
+                commands: Some(proto::GrSimCommands {
+                    timestamp: d.t_capture,
+                    isteamyellow: config.team == TeamColor::Yellow,
+                    robot_commands: commands
+                        .iter()
+                        .map(|&(id, forward, angular)| proto::GrSimRobotCommand {
+                            id,
+                            kickspeedx: 0.0,
+                            kickspeedz: 0.0,
+                            veltangent: forward as f32,
+                            velnormal: 0.0,
+                            velangular: angular as f32,
+                            spinner: false,
+                            wheelsspeed: false,
+                            ..Default::default()
+                        })
+                        .collect(),
+                }),
+                replacement: None,
+            }
+            .encode_to_vec(),
+        };
+        let _ = out.send_to(&bytes, config.commands);
+        report.commands_sent += commands.len() as u64;
+        if config.duration.is_some_and(|d| t >= d) {
+            break;
+        }
+    }
+    report.vision_rate_hz = if last_t > 0.0 {
+        report.vision_packets as f64 / last_t
+    } else {
+        0.0
+    };
+    report.field = field.name().to_string();
+    Ok(report)
+}

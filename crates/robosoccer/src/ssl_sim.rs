@@ -1,0 +1,183 @@
+//! Our simulator as an SSL simulator for other teams' software (`robosoccer sim --serve`):
+//! it publishes `SSL_WrapperPacket` detections (truth with the detection noise) and the
+//! embedded referee's `Referee` messages, and takes `RobotControl` on the blue and yellow
+//! control ports (answering `RobotControlResponse`), at real time or faster.
+
+use crate::ssl_log::{detection, geometry, referee_message};
+use field::{FieldProfile, RobotCommand, RobotFrame, RobotId, TeamColor};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use sim::{perception, DetectionNoise, Referee, SimConfig, Simulator};
+use ssl::prost::Message;
+use ssl::proto;
+use std::net::{SocketAddr, UdpSocket};
+use std::time::{Duration, Instant};
+
+#[derive(Debug, Clone)]
+pub struct ServeConfig {
+    pub field: FieldProfile,
+    pub seed: u64,
+    /// Where the detections go (a multicast group, or unicast addresses).
+    pub vision_to: Vec<SocketAddr>,
+    pub referee_to: Vec<SocketAddr>,
+    /// Where robot control is received: blue, yellow.
+    pub control: [SocketAddr; 2],
+    /// Simulated seconds per wall second.
+    pub speed: f64,
+    /// Seconds to play; the profile's match when `None`.
+    pub duration: Option<f64>,
+    pub noise: DetectionNoise,
+}
+
+/// What `sim --serve` did.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct ServeReport {
+    pub frames: u64,
+    pub vision_packets: u64,
+    /// Robot commands applied, blue and yellow.
+    pub commands: [u64; 2],
+    /// Datagrams on the control ports that were not RobotControl.
+    pub bad_datagrams: u64,
+    pub score: [u32; 2],
+    /// How far each team's robots travelled, metres.
+    pub distance_m: [f64; 2],
+}
+
+/// The SSL command for a robot of ours: local velocity forward and angular; the sideways
+/// part is dropped (a differential drive cannot move sideways), global velocity is turned
+/// into the robot's frame, wheel velocities are refused.
+fn to_command(c: &proto::RobotCommand, heading: f64) -> Option<RobotCommand> {
+    use proto::robot_move_command::Command;
+    match c.move_command.as_ref()?.command.as_ref()? {
+        Command::LocalVelocity(v) => Some(RobotCommand::Velocity {
+            v: v.forward as f64 * 1000.0,
+            omega: v.angular as f64,
+        }),
+        Command::GlobalVelocity(v) => {
+            let forward = v.x as f64 * heading.cos() + v.y as f64 * heading.sin();
+            Some(RobotCommand::Velocity {
+                v: forward * 1000.0,
+                omega: v.angular as f64,
+            })
+        }
+        Command::WheelVelocity(_) => None,
+    }
+}
+
+/// Serves until the match (or `duration`) is over.
+pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
+    let profile = config.field.profile();
+    let n = profile.robots_per_team;
+    let frames = vec![RobotFrame::Base; n];
+    let mut sim = Simulator::new(
+        &profile,
+        [&frames, &frames],
+        SimConfig::default(),
+        config.seed,
+    );
+    let duration = config.duration.unwrap_or(profile.rules.match_duration());
+    let kickoff = [false, true].map(|k| profile.default_kickoff_positions(n, k));
+    let mut referee = Referee::new(&profile, duration, [kickoff.clone(), kickoff]);
+    referee.start(&mut sim);
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed ^ 0x55_1a_5e_7e);
+    let vision = ssl::net::sender(
+        config
+            .vision_to
+            .first()
+            .copied()
+            .unwrap_or(SocketAddr::from(([127, 0, 0, 1], 10020))),
+        None,
+        1,
+    )?;
+    let control = [
+        ssl::net::receiver(config.control[0], None)?,
+        ssl::net::receiver(config.control[1], None)?,
+    ];
+    let mut report = ServeReport::default();
+    let period = profile.frame_period();
+    let started = Instant::now();
+    let mut buf = vec![0u8; 65_536];
+    let mut last_positions: Vec<(RobotId, field::Vec2)> = Vec::new();
+    while !referee.is_finished(sim.time()) {
+        let state = sim.state();
+        // Commands that came in since the last frame.
+        for (i, socket) in control.iter().enumerate() {
+            let team = TeamColor::BOTH[i];
+            while let Some((len, from)) = ssl::net::receive(socket, &mut buf, Duration::ZERO)? {
+                let Ok(message) = proto::RobotControl::decode(&buf[..len]) else {
+                    report.bad_datagrams += 1;
+                    continue;
+                };
+                let mut errors = Vec::new();
+                for c in &message.robot_commands {
+                    let id = RobotId::new(team, c.id.min(255) as u8);
+                    let heading = state
+                        .robots
+                        .iter()
+                        .find(|r| r.id == id)
+                        .map(|r| r.pose.heading);
+                    match (heading, heading.and_then(|h| to_command(c, h))) {
+                        (Some(_), Some(command)) if sim.command(id, command).is_ok() => {
+                            report.commands[i] += 1;
+                        }
+                        _ => errors.push(proto::SimulatorError {
+                            code: Some("UNSUPPORTED".into()),
+                            message: Some(format!("robot {}: no such robot or command", c.id)),
+                        }),
+                    }
+                }
+                let response = proto::RobotControlResponse {
+                    errors,
+                    feedback: Vec::new(),
+                };
+                let _ = socket.send_to(&response.encode_to_vec(), from);
+            }
+        }
+        sim.step_frame();
+        referee.update(&mut sim);
+        let state = sim.state();
+        for r in &state.robots {
+            let p = r.pose.position;
+            match last_positions.iter_mut().find(|(id, _)| *id == r.id) {
+                Some(entry) => {
+                    report.distance_m[r.id.team.index()] += (p - entry.1).norm() / 1000.0;
+                    entry.1 = p;
+                }
+                None => last_positions.push((r.id, p)),
+            }
+        }
+        // What the cameras see, as ssl-vision sends it.
+        let frame = perception::detect(&state, &profile.field, &config.noise, &mut rng);
+        let packet = proto::SslWrapperPacket {
+            detection: Some(detection(&frame, report.frames as u32)),
+            geometry: report.frames.is_multiple_of(30).then(|| geometry(&profile)),
+            source: Some(proto::SslSource::Other as i32),
+        };
+        let bytes = packet.encode_to_vec();
+        for to in &config.vision_to {
+            let _ = vision.send_to(&bytes, to);
+        }
+        report.vision_packets += 1;
+        if report.frames.is_multiple_of(3) {
+            let message = referee_message(&referee, state.t, ["blue", "yellow"], 0);
+            let bytes = message.encode_to_vec();
+            for to in &config.referee_to {
+                let _ = vision.send_to(&bytes, to);
+            }
+        }
+        report.frames += 1;
+        // Paced to the wall clock at the chosen speed.
+        let due = report.frames as f64 * period / config.speed.max(1e-3);
+        let ahead = due - started.elapsed().as_secs_f64();
+        if ahead > 0.0 {
+            std::thread::sleep(Duration::from_secs_f64(ahead));
+        }
+    }
+    report.score = [
+        referee.score(TeamColor::Blue),
+        referee.score(TeamColor::Yellow),
+    ];
+    let _: &UdpSocket = &control[0];
+    Ok(report)
+}

@@ -1,0 +1,154 @@
+//! The SSL loop over loopback: `robosoccer sim --serve` and two `robosoccer play`
+//! processes (blue cmunited, yellow chaser), unicast.
+
+use serde_json::Value;
+use std::net::UdpSocket;
+use std::process::{Command, Stdio};
+
+fn free_port() -> u16 {
+    UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+#[test]
+fn two_ssl_clients_play_a_minute_through_our_ssl_simulator() {
+    let bin = env!("CARGO_BIN_EXE_robosoccer");
+    let [vb, vy, rb, ry, cb, cy] = [0; 6].map(|_| format!("127.0.0.1:{}", free_port()));
+    let play = |team: &str, name: &str, vision: &str, referee: &str, commands: &str| {
+        Command::new(bin)
+            .args([
+                "play",
+                "--team",
+                team,
+                "--team-name",
+                name,
+                "--vision",
+                vision,
+                "--referee",
+                referee,
+                "--commands",
+                commands,
+                "--json",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap()
+    };
+    // The clients listen first, then the simulator plays 60 s at six times real time.
+    let blue = play("blue", "cmunited", &vb, &rb, &cb);
+    let yellow = play("yellow", "chaser", &vy, &ry, &cy);
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let serve = Command::new(bin)
+        .args([
+            "sim",
+            "--serve",
+            "--duration",
+            "60",
+            "--speed",
+            "6",
+            "--vision-to",
+            &format!("{vb},{vy}"),
+            "--referee-to",
+            &format!("{rb},{ry}"),
+            "--blue-control",
+            &cb,
+            "--yellow-control",
+            &cy,
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        serve.status.success(),
+        "{}",
+        String::from_utf8_lossy(&serve.stderr)
+    );
+    let served: Value = serde_json::from_slice(&serve.stdout).unwrap();
+    assert_eq!(served["frames"], 1800);
+    assert_eq!(served["bad_datagrams"], 0);
+    for i in 0..2 {
+        // Both teams' commands arrived and moved their robots.
+        assert!(served["commands"][i].as_u64().unwrap() > 5000, "{served}");
+        assert!(served["distance_m"][i].as_f64().unwrap() > 20.0, "{served}");
+    }
+    for client in [blue, yellow] {
+        let out = client.wait_with_output().unwrap();
+        assert!(out.status.success());
+        let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert!(
+            report["vision_rate_hz"].as_f64().unwrap() >= 29.9,
+            "{report}"
+        );
+        assert!(
+            report["vision_packets"].as_u64().unwrap() > 1700,
+            "{report}"
+        );
+        assert!(
+            report["referee_packets"].as_u64().unwrap() > 500,
+            "{report}"
+        );
+        assert_eq!(report["bad_packets"], 0);
+        assert_eq!(report["field"], "robocup97");
+    }
+}
+
+#[test]
+fn garbage_on_the_control_ports_is_counted_and_answered_never_a_crash() {
+    let bin = env!("CARGO_BIN_EXE_robosoccer");
+    let (cb, cy) = (
+        format!("127.0.0.1:{}", free_port()),
+        format!("127.0.0.1:{}", free_port()),
+    );
+    let vision = format!("127.0.0.1:{}", free_port());
+    let serve = Command::new(bin)
+        .args([
+            "sim",
+            "--serve",
+            "--duration",
+            "3",
+            "--vision-to",
+            &vision,
+            "--referee-to",
+            &vision,
+            "--blue-control",
+            &cb,
+            "--yellow-control",
+            &cy,
+            "--json",
+        ])
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let intruder = UdpSocket::bind("127.0.0.1:0").unwrap();
+    // Truncated, garbage (invalid wire types) and oversized datagrams.
+    let oversized = vec![0xffu8; 60_000];
+    for datagram in [
+        &b"\x0a\x05\x08"[..],
+        &b"\xff\xff\xff\xff\xff"[..],
+        &oversized[..],
+    ] {
+        intruder.send_to(datagram, &cb).unwrap();
+        intruder.send_to(datagram, &cy).unwrap();
+    }
+    // A command for a robot that does not exist is answered with an error.
+    let unknown = [0x0a, 0x02, 0x08, 0x63]; // robot_commands { id: 99 }
+    intruder.send_to(&unknown, &cb).unwrap();
+    intruder
+        .set_read_timeout(Some(std::time::Duration::from_secs(2)))
+        .unwrap();
+    let mut buf = [0u8; 2048];
+    let (n, _) = intruder
+        .recv_from(&mut buf)
+        .expect("a RobotControlResponse");
+    assert!(n > 0 && String::from_utf8_lossy(&buf[..n]).contains("robot 99"));
+    let out = serve.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let served: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(served["bad_datagrams"].as_u64().unwrap() >= 6, "{served}");
+    assert_eq!(served["frames"], 90);
+}
