@@ -145,6 +145,19 @@ enum LogCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Publish a log's vision, tracker and referee records again, at the recorded pace
+    /// times --speed (0: as fast as possible).
+    Replay {
+        file: PathBuf,
+        /// Where the vision (and tracker) packets go.
+        #[arg(long, default_value = "224.5.23.2:10006")]
+        to: SocketAddr,
+        /// Where the referee packets go.
+        #[arg(long, default_value = "224.5.23.1:10003")]
+        referee_to: SocketAddr,
+        #[arg(long, default_value_t = 1.0)]
+        speed: f64,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -979,10 +992,83 @@ fn run_play(args: PlayArgs2) -> ExitCode {
     }
 }
 
+fn replay_log(
+    file: &std::path::Path,
+    to: SocketAddr,
+    referee_to: SocketAddr,
+    speed: f64,
+) -> ExitCode {
+    let name = file.display().to_string();
+    if !(speed.is_finite() && speed >= 0.0) {
+        eprintln!("error: --speed must be 0 or more");
+        return ExitCode::from(2);
+    }
+    let mut reader = match ssl::log::open(file) {
+        Ok(reader) => reader,
+        Err(e) => {
+            eprintln!("error: {name}: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let sockets = (
+        ssl::net::sender(to, None, 1),
+        ssl::net::sender(referee_to, None, 1),
+    );
+    let (vision, referee) = match sockets {
+        (Ok(v), Ok(r)) => (v, r),
+        (Err(e), _) | (_, Err(e)) => {
+            eprintln!("error: cannot send: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let started = Instant::now();
+    let mut first = None;
+    let mut sent = 0u64;
+    loop {
+        let record = match reader.next_record() {
+            Ok(Some(r)) => r,
+            Ok(None) => break,
+            Err(e) => {
+                eprintln!("error: {name}: {e}");
+                return ExitCode::from(1);
+            }
+        };
+        let socket = match record.kind {
+            ssl::log::types::VISION_2014 | ssl::log::types::VISION_TRACKER_2020 => (&vision, to),
+            ssl::log::types::REFBOX_2013 => (&referee, referee_to),
+            _ => continue,
+        };
+        let t0 = *first.get_or_insert(record.timestamp_ns);
+        if speed > 0.0 {
+            let due = (record.timestamp_ns - t0) as f64 / 1e9 / speed;
+            let ahead = due - started.elapsed().as_secs_f64();
+            if ahead > 0.0 {
+                std::thread::sleep(std::time::Duration::from_secs_f64(ahead));
+            }
+        }
+        if let Err(e) = socket.0.send_to(&record.payload, socket.1) {
+            eprintln!("error: sending to {}: {e}", socket.1);
+            return ExitCode::from(1);
+        }
+        sent += 1;
+    }
+    eprintln!(
+        "{name}: {sent} records replayed in {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
+    ExitCode::SUCCESS
+}
+
 fn run_log(command: LogCommand) -> ExitCode {
     let (file, json, dump) = match command {
         LogCommand::Info { file, json } => (file, json, false),
         LogCommand::Dump { file, json } => (file, json, true),
+        LogCommand::Replay {
+            file,
+            to,
+            referee_to,
+            speed,
+        } => return replay_log(&file, to, referee_to, speed),
     };
     let name = file.display().to_string();
     let reader = match ssl::log::open(&file) {

@@ -67,6 +67,35 @@ fn velocity(command: RobotCommand, wheel_base: f64) -> (f64, f64) {
     }
 }
 
+/// The distance the rules ask robots to keep from the ball at stoppages, mm (plus room).
+pub const STOP_DISTANCE: f64 = 500.0 + 100.0;
+
+/// For robot `n` nearer the ball than [`STOP_DISTANCE`], a command that takes it away
+/// from the ball; `None` when it is far enough (or unseen).
+fn keep_distance(
+    model: &tracking::WorldModel,
+    n: usize,
+    profile: &field::Profile,
+) -> Option<RobotCommand> {
+    let me = model.robot(n as u8)?;
+    let ball = model.ball?;
+    let away = me.position - ball.position;
+    if away.norm() >= STOP_DISTANCE {
+        return None;
+    }
+    let direction = away
+        .try_normalize(1e-6)
+        .unwrap_or(field::Vec2::new(-model.attack_sign, 0.0));
+    let target = ball.position + direction * (STOP_DISTANCE + 100.0);
+    let pose = field::Pose {
+        position: me.position,
+        heading: me.heading?,
+    };
+    skills::go_to_point(&pose, target, &skills::ControlGains::default())
+        .ok()
+        .map(|c| skills::within_limits(c, &profile.robot))
+}
+
 /// Plays until the vision stops (or `duration` is reached).
 pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
     let vision = ssl::net::receiver(config.vision, None)?;
@@ -94,6 +123,9 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
     let mut attack_sign = 1.0;
     let mut situation = Situation::default();
     let mut halted = false;
+    let mut keep_away = false;
+    // Cameras: as many as the geometry has calibrations (one until it says).
+    let mut merger = ssl::merge::CameraMerger::new(1);
     loop {
         // The referee first: sides, score, and whether to stop.
         if let Some(socket) = &referee {
@@ -117,7 +149,19 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
                     time_left: r.stage_time_left.map(|us| us.max(0) as f64 / 1e6),
                 };
                 use proto::referee::Command;
-                halted = matches!(r.command(), Command::Halt | Command::Stop);
+                halted = r.command() == Command::Halt;
+                // While play is stopped, and at the opponents' set pieces, robots keep
+                // their distance from the ball.
+                let theirs = |blue: Command, yellow: Command| match config.team {
+                    TeamColor::Blue => yellow,
+                    TeamColor::Yellow => blue,
+                };
+                let c = r.command();
+                keep_away = c == Command::Stop
+                    || c == theirs(Command::PrepareKickoffBlue, Command::PrepareKickoffYellow)
+                    || c == theirs(Command::DirectFreeBlue, Command::DirectFreeYellow)
+                    || c == theirs(Command::PreparePenaltyBlue, Command::PreparePenaltyYellow)
+                    || c == theirs(Command::BallPlacementBlue, Command::BallPlacementYellow);
             }
         }
         let Some((len, _)) = ssl::net::receive(&vision, &mut buf, Duration::from_millis(50))?
@@ -146,7 +190,10 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
                 }
             }
         }
-        let Some(d) = packet.detection else {
+        if let Some(g) = &packet.geometry {
+            merger.set_cameras(g.calib.len());
+        }
+        let Some(d) = packet.detection.and_then(|d| merger.push(d)) else {
             continue;
         };
         report.vision_packets += 1;
@@ -169,11 +216,13 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
         model.situation = situation;
         let mut commands = Vec::new();
         for (n, brain) in brains.iter_mut().enumerate() {
+            let decided = brain.decide(&model);
             let command = if halted {
-                brain.decide(&model);
                 RobotCommand::STOP
+            } else if keep_away {
+                keep_distance(&model, n, &profile).unwrap_or(decided)
             } else {
-                brain.decide(&model)
+                decided
             };
             let (v, omega) = velocity(command, profile.robot.wheel_base);
             commands.push((n as u32, v / 1000.0, omega));
@@ -236,4 +285,43 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
     };
     report.field = field.name().to_string();
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn at_a_stoppage_a_robot_near_the_ball_backs_away_and_a_far_one_plays_on() {
+        let profile = FieldProfile::Robocup97.profile();
+        let state = field::WorldState {
+            t: 0.0,
+            ball: field::BallState {
+                position: field::Vec2::new(0.0, 0.0),
+                velocity: field::Vec2::zeros(),
+            },
+            robots: vec![
+                field::RobotState {
+                    id: field::RobotId::new(TeamColor::Blue, 0),
+                    pose: field::Pose::new(-200.0, 0.0, 0.0),
+                    velocity: field::Vec2::zeros(),
+                    angular_velocity: 0.0,
+                    frame: field::RobotFrame::Base,
+                },
+                field::RobotState {
+                    id: field::RobotId::new(TeamColor::Blue, 1),
+                    pose: field::Pose::new(-900.0, 0.0, 0.0),
+                    velocity: field::Vec2::zeros(),
+                    angular_velocity: 0.0,
+                    frame: field::RobotFrame::Base,
+                },
+            ],
+        };
+        let model = tracking::WorldModel::from_truth(&state, &profile, TeamColor::Blue, 1.0);
+        // Facing the ball 200 mm away: it backs off (negative forward speed).
+        let command = keep_distance(&model, 0, &profile).expect("too near");
+        let (v, _) = velocity(command, profile.robot.wheel_base);
+        assert!(v < 0.0, "{command:?}");
+        assert!(keep_distance(&model, 1, &profile).is_none());
+    }
 }

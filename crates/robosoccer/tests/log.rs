@@ -129,3 +129,49 @@ fn a_match_written_as_an_ssl_log_reads_back_and_tracks() {
     assert_eq!(last["robots"].as_array().unwrap().len(), 10);
     assert!(last["ball"].is_object());
 }
+
+#[test]
+fn a_log_replays_at_its_pace_to_a_listener() {
+    let dir = std::env::temp_dir().join(format!("robosoccer-replay-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("match.log");
+    let path = path.to_str().unwrap();
+    let made = robosoccer(&["match", "--duration", "4", "--log", path]);
+    assert!(made.status.success());
+    let vision = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let referee = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let (v, r) = (vision.local_addr().unwrap(), referee.local_addr().unwrap());
+    let started = std::time::Instant::now();
+    let replay = Command::new(env!("CARGO_BIN_EXE_robosoccer"))
+        .args([
+            "log",
+            "replay",
+            path,
+            "--to",
+            &v.to_string(),
+            "--referee-to",
+            &r.to_string(),
+            "--speed",
+            "4",
+        ])
+        .spawn()
+        .unwrap();
+    let count = |socket: std::net::UdpSocket| {
+        socket
+            .set_read_timeout(Some(std::time::Duration::from_millis(1500)))
+            .unwrap();
+        let mut buf = vec![0u8; 65_536];
+        let mut n = 0;
+        while socket.recv(&mut buf).is_ok() {
+            n += 1;
+        }
+        n
+    };
+    let referee_thread = std::thread::spawn(move || count(referee));
+    let vision_count = count(vision);
+    let referee_count = referee_thread.join().unwrap();
+    assert!(replay.wait_with_output().unwrap().status.success());
+    // 4 s of match at four times its pace: about a second, every record delivered.
+    assert_eq!((vision_count, referee_count), (120, 40));
+    assert!(started.elapsed().as_secs_f64() >= 0.9);
+}

@@ -152,3 +152,56 @@ fn garbage_on_the_control_ports_is_counted_and_answered_never_a_crash() {
     assert!(served["bad_datagrams"].as_u64().unwrap() >= 6, "{served}");
     assert_eq!(served["frames"], 90);
 }
+
+/// Multicast, as on a real field network: inside a network namespace of its own (so the
+/// test cannot disturb or be disturbed by the machine's network), with multicast routed
+/// over loopback. Skipped, saying why, where no namespace can be made.
+#[test]
+fn vision_and_referee_over_multicast_in_a_network_namespace() {
+    let probe = Command::new("unshare")
+        .args(["--net", "--map-root-user", "true"])
+        .output();
+    match probe {
+        Ok(out) if out.status.success() => {}
+        Ok(out) => {
+            println!(
+                "skipped: cannot create a network namespace: {}",
+                String::from_utf8_lossy(&out.stderr).trim()
+            );
+            return;
+        }
+        Err(e) => {
+            println!("skipped: no unshare: {e}");
+            return;
+        }
+    }
+    let bin = env!("CARGO_BIN_EXE_robosoccer");
+    let dir = std::env::temp_dir().join(format!("robosoccer-mcast-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out_file = dir.join("play.json");
+    let script = format!(
+        "set -e; ip link set lo up; ip link set lo multicast on; \
+         ip route add 224.0.0.0/4 dev lo; \
+         {bin} play --team blue --vision 224.5.23.2:10020 --referee 224.5.23.1:10003 \
+           --commands 127.0.0.1:10301 --json > {out} 2>/dev/null & \
+         sleep 0.3; \
+         {bin} sim --serve --duration 10 --speed 5 --json; \
+         wait",
+        out = out_file.display()
+    );
+    let out = Command::new("unshare")
+        .args(["--net", "--map-root-user", "sh", "-c", &script])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let served: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(served["frames"], 300);
+    assert!(served["commands"][0].as_u64().unwrap() > 1000, "{served}");
+    let played: Value = serde_json::from_slice(&std::fs::read(&out_file).unwrap()).unwrap();
+    assert!(played["vision_packets"].as_u64().unwrap() > 250, "{played}");
+    assert!(played["referee_packets"].as_u64().unwrap() > 80, "{played}");
+}

@@ -6,10 +6,12 @@
 //! - [`proto`]: every message of the vision (detection, geometry, wrapper), tracked
 //!   vision, referee, grSim and simulation protocols, proto2 semantics kept (required
 //!   fields always encoded, optional fields with presence).
+//! - [`merge`]: one frame of the whole field from several cameras' frames.
 //! - [`net`]: UDP receivers and senders, multicast or unicast.
 //! - [`log`]: reading and writing SSL log files (plain or gzip, with the optional index).
 
 pub mod log;
+pub mod merge;
 pub mod net;
 
 /// The protobuf runtime the messages are built on (for `Message::encode_to_vec`).
