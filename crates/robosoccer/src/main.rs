@@ -86,6 +86,12 @@ struct SimArgs {
     blue_control: SocketAddr,
     #[arg(long, default_value = "127.0.0.1:10302")]
     yellow_control: SocketAddr,
+    /// Where SimulatorCommand (teleports, simulation speed) is received.
+    #[arg(long, default_value = "127.0.0.1:10300")]
+    simulator_control: SocketAddr,
+    /// Where grSim packets (commands, replacements) are received.
+    #[arg(long, default_value = "127.0.0.1:20011")]
+    grsim: SocketAddr,
     /// Simulated seconds per wall second.
     #[arg(long, default_value_t = 1.0, value_parser = parse_positive)]
     speed: f64,
@@ -908,6 +914,8 @@ fn run_sim(args: SimArgs) -> ExitCode {
         vision_to: args.vision_to,
         referee_to: args.referee_to,
         control: [args.blue_control, args.yellow_control],
+        simulator_control: args.simulator_control,
+        grsim: args.grsim,
         speed: args.speed,
         duration: args.duration,
         noise: sim::DetectionNoise::default(),

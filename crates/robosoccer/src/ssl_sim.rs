@@ -23,6 +23,10 @@ pub struct ServeConfig {
     pub referee_to: Vec<SocketAddr>,
     /// Where robot control is received: blue, yellow.
     pub control: [SocketAddr; 2],
+    /// Where `SimulatorCommand` (teleports, speed) is received.
+    pub simulator_control: SocketAddr,
+    /// Where grSim packets (commands and replacements) are received.
+    pub grsim: SocketAddr,
     /// Simulated seconds per wall second.
     pub speed: f64,
     /// Seconds to play; the profile's match when `None`.
@@ -39,6 +43,8 @@ pub struct ServeReport {
     pub commands: [u64; 2],
     /// Datagrams on the control ports that were not RobotControl.
     pub bad_datagrams: u64,
+    /// Teleports done through SimulatorCommand or grSim replacements.
+    pub teleports: u64,
     pub score: [u32; 2],
     /// How far each team's robots travelled, metres.
     pub distance_m: [f64; 2],
@@ -94,13 +100,136 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
         ssl::net::receiver(config.control[0], None)?,
         ssl::net::receiver(config.control[1], None)?,
     ];
+    let simulator_control = ssl::net::receiver(config.simulator_control, None)?;
+    let grsim = ssl::net::receiver(config.grsim, None)?;
     let mut report = ServeReport::default();
+    let mut speed = config.speed.max(1e-3);
+    let mut paced_from = (Instant::now(), 0u64);
     let period = profile.frame_period();
-    let started = Instant::now();
     let mut buf = vec![0u8; 65_536];
     let mut last_positions: Vec<(RobotId, field::Vec2)> = Vec::new();
     while !referee.is_finished(sim.time()) {
         let state = sim.state();
+        // The simulator's own control: teleports and the speed.
+        while let Some((len, from)) =
+            ssl::net::receive(&simulator_control, &mut buf, Duration::ZERO)?
+        {
+            let Ok(command) = proto::SimulatorCommand::decode(&buf[..len]) else {
+                report.bad_datagrams += 1;
+                continue;
+            };
+            let mut errors = Vec::new();
+            if let Some(control) = command.control {
+                if let Some(ball) = control.teleport_ball {
+                    let now = sim.state().ball;
+                    let p = field::Vec2::new(
+                        ball.x.map_or(now.position.x, |x| x as f64 * 1000.0),
+                        ball.y.map_or(now.position.y, |y| y as f64 * 1000.0),
+                    );
+                    let v = field::Vec2::new(
+                        ball.vx.unwrap_or(0.0) as f64 * 1000.0,
+                        ball.vy.unwrap_or(0.0) as f64 * 1000.0,
+                    );
+                    sim.place_ball(p, v);
+                    report.teleports += 1;
+                }
+                for robot in control.teleport_robot {
+                    let team = match robot.id.team() {
+                        proto::Team::Blue => TeamColor::Blue,
+                        _ => TeamColor::Yellow,
+                    };
+                    let id = RobotId::new(team, robot.id.id.unwrap_or(0).min(255) as u8);
+                    let now = sim
+                        .state()
+                        .robots
+                        .iter()
+                        .find(|r| r.id == id)
+                        .map(|r| r.pose);
+                    let Some(now) = now else {
+                        errors.push(proto::SimulatorError {
+                            code: Some("UNKNOWN_ROBOT".into()),
+                            message: Some(format!("no robot {} {}", team.name(), id.number)),
+                        });
+                        continue;
+                    };
+                    let pose = field::Pose::new(
+                        robot.x.map_or(now.position.x, |x| x as f64 * 1000.0),
+                        robot.y.map_or(now.position.y, |y| y as f64 * 1000.0),
+                        robot.orientation.map_or(now.heading, |o| o as f64),
+                    );
+                    if sim.place_robot(id, pose).is_ok() {
+                        report.teleports += 1;
+                    }
+                }
+                if let Some(s) = control
+                    .simulation_speed
+                    .filter(|s| s.is_finite() && *s > 0.0)
+                {
+                    speed = s as f64;
+                    paced_from = (Instant::now(), report.frames);
+                }
+            }
+            if command.config.is_some() {
+                errors.push(proto::SimulatorError {
+                    code: Some("UNSUPPORTED".into()),
+                    message: Some("simulator configuration is not supported".into()),
+                });
+            }
+            let response = proto::SimulatorResponse { errors };
+            let _ = simulator_control.send_to(&response.encode_to_vec(), from);
+        }
+        // grSim's own packets: commands (forward and angular velocity) and replacements.
+        while let Some((len, _)) = ssl::net::receive(&grsim, &mut buf, Duration::ZERO)? {
+            let Ok(packet) = proto::GrSimPacket::decode(&buf[..len]) else {
+                report.bad_datagrams += 1;
+                continue;
+            };
+            if let Some(commands) = packet.commands {
+                let team = if commands.isteamyellow {
+                    TeamColor::Yellow
+                } else {
+                    TeamColor::Blue
+                };
+                for c in &commands.robot_commands {
+                    let id = RobotId::new(team, c.id.min(255) as u8);
+                    let command = RobotCommand::Velocity {
+                        v: c.veltangent as f64 * 1000.0,
+                        omega: c.velangular as f64,
+                    };
+                    if sim.command(id, command).is_ok() {
+                        report.commands[team.index()] += 1;
+                    }
+                }
+            }
+            if let Some(replacement) = packet.replacement {
+                if let Some(ball) = replacement.ball {
+                    let now = sim.state().ball.position;
+                    sim.place_ball(
+                        field::Vec2::new(
+                            ball.x.map_or(now.x, |x| x * 1000.0),
+                            ball.y.map_or(now.y, |y| y * 1000.0),
+                        ),
+                        field::Vec2::new(
+                            ball.vx.unwrap_or(0.0) * 1000.0,
+                            ball.vy.unwrap_or(0.0) * 1000.0,
+                        ),
+                    );
+                    report.teleports += 1;
+                }
+                for r in replacement.robots {
+                    let team = if r.yellowteam {
+                        TeamColor::Yellow
+                    } else {
+                        TeamColor::Blue
+                    };
+                    let id = RobotId::new(team, r.id.min(255) as u8);
+                    let pose = field::Pose::new(r.x * 1000.0, r.y * 1000.0, r.dir.to_radians());
+                    if sim.place_robot(id, pose).is_ok() {
+                        report.teleports += 1;
+                    }
+                }
+            }
+        }
         // Commands that came in since the last frame.
         for (i, socket) in control.iter().enumerate() {
             let team = TeamColor::BOTH[i];
@@ -168,8 +297,8 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
         }
         report.frames += 1;
         // Paced to the wall clock at the chosen speed.
-        let due = report.frames as f64 * period / config.speed.max(1e-3);
-        let ahead = due - started.elapsed().as_secs_f64();
+        let due = (report.frames - paced_from.1) as f64 * period / speed;
+        let ahead = due - paced_from.0.elapsed().as_secs_f64();
         if ahead > 0.0 {
             std::thread::sleep(Duration::from_secs_f64(ahead));
         }

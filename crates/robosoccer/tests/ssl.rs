@@ -58,6 +58,10 @@ fn two_ssl_clients_play_a_minute_through_our_ssl_simulator() {
             &cb,
             "--yellow-control",
             &cy,
+            "--simulator-control",
+            &format!("127.0.0.1:{}", free_port()),
+            "--grsim",
+            &format!("127.0.0.1:{}", free_port()),
             "--json",
         ])
         .output()
@@ -104,6 +108,8 @@ fn garbage_on_the_control_ports_is_counted_and_answered_never_a_crash() {
         format!("127.0.0.1:{}", free_port()),
     );
     let vision = format!("127.0.0.1:{}", free_port());
+    let control = format!("127.0.0.1:{}", free_port());
+    let grsim = format!("127.0.0.1:{}", free_port());
     let serve = Command::new(bin)
         .args([
             "sim",
@@ -118,6 +124,10 @@ fn garbage_on_the_control_ports_is_counted_and_answered_never_a_crash() {
             &cb,
             "--yellow-control",
             &cy,
+            "--simulator-control",
+            &control,
+            "--grsim",
+            &grsim,
             "--json",
         ])
         .stdout(Stdio::piped())
@@ -146,10 +156,22 @@ fn garbage_on_the_control_ports_is_counted_and_answered_never_a_crash() {
         .recv_from(&mut buf)
         .expect("a RobotControlResponse");
     assert!(n > 0 && String::from_utf8_lossy(&buf[..n]).contains("robot 99"));
+    // The golden SimulatorCommand (teleport the ball and yellow robot 3) is answered, and
+    // grSim's replacement packet (ball and yellow robot 3 again) is taken on its port.
+    let vectors = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../ssl/tests/vectors");
+    let command = std::fs::read(vectors.join("sim_simulator_command.bin")).unwrap();
+    intruder.send_to(&command, &control).unwrap();
+    let (n, _) = intruder.recv_from(&mut buf).expect("a SimulatorResponse");
+    assert!(n < 200);
+    let replacement = std::fs::read(vectors.join("grsim_replacement.bin")).unwrap();
+    intruder.send_to(&replacement, &grsim).unwrap();
+    intruder.send_to(b"\xff\xff", &control).unwrap();
+    intruder.send_to(b"\xff\xff", &grsim).unwrap();
     let out = serve.wait_with_output().unwrap();
     assert!(out.status.success());
     let served: Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert!(served["bad_datagrams"].as_u64().unwrap() >= 6, "{served}");
+    assert!(served["bad_datagrams"].as_u64().unwrap() >= 8, "{served}");
+    assert_eq!(served["teleports"], 4, "{served}");
     assert_eq!(served["frames"], 90);
 }
 
