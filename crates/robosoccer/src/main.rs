@@ -95,8 +95,24 @@ struct SimArgs {
     /// Simulated seconds per wall second.
     #[arg(long, default_value_t = 1.0, value_parser = parse_positive)]
     speed: f64,
+    /// Wait each frame (up to 200 ms) for the commands of every team heard from so far.
+    #[arg(long)]
+    lockstep: bool,
+    /// Where the detections come from: truth with noise, or the simulated camera and
+    /// colour vision (robocup97).
+    #[arg(long, value_enum, default_value = "detections")]
+    vision: ServeVision,
+    /// The network interface (IPv4 address) for multicast.
+    #[arg(long)]
+    interface: Option<std::net::Ipv4Addr>,
     #[arg(long)]
     json: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ServeVision {
+    Detections,
+    Camera,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -133,6 +149,9 @@ struct PlayArgs2 {
     /// Ideas switched off (cmunited).
     #[arg(long, value_name = "LIST", default_value = "", value_parser = parse_ablations)]
     without: Ablations,
+    /// The network interface (IPv4 address) for multicast.
+    #[arg(long)]
+    interface: Option<std::net::Ipv4Addr>,
     #[arg(long)]
     json: bool,
 }
@@ -919,6 +938,9 @@ fn run_sim(args: SimArgs) -> ExitCode {
         speed: args.speed,
         duration: args.duration,
         noise: sim::DetectionNoise::default(),
+        interface: args.interface,
+        lockstep: args.lockstep,
+        camera: args.vision == ServeVision::Camera,
     };
     match robosoccer::ssl_sim::serve(&config) {
         Ok(report) => {
@@ -980,6 +1002,7 @@ fn run_play(args: PlayArgs2) -> ExitCode {
         field,
         duration: args.duration,
         vision_timeout: std::time::Duration::from_secs(5),
+        interface: args.interface,
     };
     match robosoccer::ssl_play::play(&config) {
         Ok(report) => {

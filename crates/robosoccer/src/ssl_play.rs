@@ -36,6 +36,8 @@ pub struct PlayConfig {
     pub duration: Option<f64>,
     /// Stop when no vision came for this long.
     pub vision_timeout: Duration,
+    /// The network interface for multicast (any when `None`).
+    pub interface: Option<std::net::Ipv4Addr>,
 }
 
 #[derive(Debug, Clone, Default, Serialize)]
@@ -98,12 +100,12 @@ fn keep_distance(
 
 /// Plays until the vision stops (or `duration` is reached).
 pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
-    let vision = ssl::net::receiver(config.vision, None)?;
+    let vision = ssl::net::receiver(config.vision, config.interface)?;
     let referee = match config.referee {
-        Some(addr) => Some(ssl::net::receiver(addr, None)?),
+        Some(addr) => Some(ssl::net::receiver(addr, config.interface)?),
         None => None,
     };
-    let out = ssl::net::sender(config.commands, None, 1)?;
+    let out = ssl::net::sender(config.commands, config.interface, 1)?;
     let mut field = config.field;
     let mut profile = field.profile();
     let built = team_by_name(&config.team_name, &config.options)

@@ -32,6 +32,13 @@ pub struct ServeConfig {
     /// Seconds to play; the profile's match when `None`.
     pub duration: Option<f64>,
     pub noise: DetectionNoise,
+    /// The network interface for multicast (any when `None`).
+    pub interface: Option<std::net::Ipv4Addr>,
+    /// Wait each frame (up to 200 ms) for the commands of every team heard from so far.
+    pub lockstep: bool,
+    /// Detections from the simulated camera and colour vision instead of truth + noise
+    /// (robocup97 only).
+    pub camera: bool,
 }
 
 /// What `sim --serve` did.
@@ -93,15 +100,37 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
             .first()
             .copied()
             .unwrap_or(SocketAddr::from(([127, 0, 0, 1], 10020))),
-        None,
+        config.interface,
         1,
     )?;
     let control = [
-        ssl::net::receiver(config.control[0], None)?,
-        ssl::net::receiver(config.control[1], None)?,
+        ssl::net::receiver(config.control[0], config.interface)?,
+        ssl::net::receiver(config.control[1], config.interface)?,
     ];
-    let simulator_control = ssl::net::receiver(config.simulator_control, None)?;
-    let grsim = ssl::net::receiver(config.grsim, None)?;
+    let simulator_control = ssl::net::receiver(config.simulator_control, config.interface)?;
+    let grsim = ssl::net::receiver(config.grsim, config.interface)?;
+    let mut camera = if config.camera {
+        if config.field != FieldProfile::Robocup97 {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "camera vision sees the robocup97 field only",
+            ));
+        }
+        let vision_config = vision::VisionConfig::default();
+        Some((
+            sim::Renderer::new(
+                &profile,
+                vision_config.camera,
+                sim::CameraNoise::default(),
+                config.seed ^ 0x00ca_3e7a,
+            ),
+            vision::Vision::new(vision_config),
+        ))
+    } else {
+        None
+    };
+    // Teams heard from (lock-step waits for them).
+    let mut heard = [false, false];
     let mut report = ServeReport::default();
     let mut speed = config.speed.max(1e-3);
     let mut paced_from = (Instant::now(), 0u64);
@@ -230,10 +259,21 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
                 }
             }
         }
-        // Commands that came in since the last frame.
+        // Commands that came in since the last frame (in lock-step, waited for).
         for (i, socket) in control.iter().enumerate() {
             let team = TeamColor::BOTH[i];
-            while let Some((len, from)) = ssl::net::receive(socket, &mut buf, Duration::ZERO)? {
+            let mut got = false;
+            loop {
+                let wait = if config.lockstep && heard[i] && !got && report.frames > 0 {
+                    Duration::from_millis(200)
+                } else {
+                    Duration::ZERO
+                };
+                let Some((len, from)) = ssl::net::receive(socket, &mut buf, wait)? else {
+                    break;
+                };
+                got = true;
+                heard[i] = true;
                 let Ok(message) = proto::RobotControl::decode(&buf[..len]) else {
                     report.bad_datagrams += 1;
                     continue;
@@ -277,7 +317,16 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
             }
         }
         // What the cameras see, as ssl-vision sends it.
-        let frame = perception::detect(&state, &profile.field, &config.noise, &mut rng);
+        let frame = match &mut camera {
+            Some((renderer, vision)) => {
+                let (image, _, _) = renderer.render(&state);
+                vision
+                    .process(&image)
+                    .map(|seen| seen.detection_frame(state.t))
+                    .unwrap_or_default()
+            }
+            None => perception::detect(&state, &profile.field, &config.noise, &mut rng),
+        };
         let packet = proto::SslWrapperPacket {
             detection: Some(detection(&frame, report.frames as u32)),
             geometry: report.frames.is_multiple_of(30).then(|| geometry(&profile)),

@@ -227,3 +227,73 @@ fn vision_and_referee_over_multicast_in_a_network_namespace() {
     assert!(played["vision_packets"].as_u64().unwrap() > 250, "{played}");
     assert!(played["referee_packets"].as_u64().unwrap() > 80, "{played}");
 }
+
+#[test]
+fn lockstep_serving_with_camera_vision_loses_no_frame_at_full_speed() {
+    let bin = env!("CARGO_BIN_EXE_robosoccer");
+    let [vb, vy, rb, ry, cb, cy, sc, gs] = [0; 8].map(|_| format!("127.0.0.1:{}", free_port()));
+    let play = |team: &str, vision: &str, referee: &str, commands: &str| {
+        Command::new(bin)
+            .args([
+                "play",
+                "--team",
+                team,
+                "--team-name",
+                "cmunited",
+                "--vision",
+                vision,
+                "--referee",
+                referee,
+                "--commands",
+                commands,
+                "--json",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap()
+    };
+    let clients = [play("blue", &vb, &rb, &cb), play("yellow", &vy, &ry, &cy)];
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let serve = Command::new(bin)
+        .args([
+            "sim",
+            "--serve",
+            "--lockstep",
+            "--vision",
+            "camera",
+            "--speed",
+            "1000",
+            "--duration",
+            "10",
+            "--vision-to",
+            &format!("{vb},{vy}"),
+            "--referee-to",
+            &format!("{rb},{ry}"),
+            "--blue-control",
+            &cb,
+            "--yellow-control",
+            &cy,
+            "--simulator-control",
+            &sc,
+            "--grsim",
+            &gs,
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(serve.status.success());
+    let served: Value = serde_json::from_slice(&serve.stdout).unwrap();
+    // Every frame after the clients' five opening frames waited for both teams.
+    for i in 0..2 {
+        assert!(
+            served["commands"][i].as_u64().unwrap() >= 5 * 290,
+            "{served}"
+        );
+    }
+    for client in clients {
+        let report: Value =
+            serde_json::from_slice(&client.wait_with_output().unwrap().stdout).unwrap();
+        assert_eq!(report["vision_packets"], 300, "{report}");
+    }
+}
