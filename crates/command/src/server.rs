@@ -308,26 +308,8 @@ impl AgentServer {
         answered: &mut HashSet<RobotId>,
     ) -> io::Result<bool> {
         let mut buf = [0u8; 65_536];
-        if wait.is_zero() {
-            self.socket.set_nonblocking(true)?;
-        } else {
-            self.socket.set_nonblocking(false)?;
-            self.socket.set_read_timeout(Some(wait))?;
-        }
-        let (n, from) = match self.socket.recv_from(&mut buf) {
-            Ok(got) => got,
-            Err(e)
-                if matches!(
-                    e.kind(),
-                    io::ErrorKind::WouldBlock
-                        | io::ErrorKind::TimedOut
-                        | io::ErrorKind::ConnectionRefused
-                        | io::ErrorKind::ConnectionReset
-                ) =>
-            {
-                return Ok(false)
-            }
-            Err(e) => return Err(e),
+        let Some((n, from)) = receive_within(&self.socket, &mut buf, wait)? else {
+            return Ok(false);
         };
         if self.drop_this() {
             self.lost += 1;
@@ -430,6 +412,36 @@ impl AgentServer {
     }
 }
 
+/// One datagram within `wait` (at once when zero), or `None`: a timeout, and the errors
+/// a peer's closed port leaves on a UDP socket, are no failure.
+fn receive_within(
+    socket: &UdpSocket,
+    buf: &mut [u8],
+    wait: Duration,
+) -> io::Result<Option<(usize, SocketAddr)>> {
+    if wait.is_zero() {
+        socket.set_nonblocking(true)?;
+    } else {
+        socket.set_nonblocking(false)?;
+        socket.set_read_timeout(Some(wait))?;
+    }
+    match socket.recv_from(buf) {
+        Ok(got) => Ok(Some(got)),
+        Err(e)
+            if matches!(
+                e.kind(),
+                io::ErrorKind::WouldBlock
+                    | io::ErrorKind::TimedOut
+                    | io::ErrorKind::ConnectionRefused
+                    | io::ErrorKind::ConnectionReset
+            ) =>
+        {
+            Ok(None)
+        }
+        Err(e) => Err(e),
+    }
+}
+
 /// An agent's side of the protocol: hello, world models in, commands and events out.
 pub struct AgentLink {
     socket: UdpSocket,
@@ -484,22 +496,9 @@ impl AgentLink {
 
     /// Waits up to `wait` for the server.
     pub fn receive(&mut self, wait: Duration) -> io::Result<FromServer> {
-        self.socket
-            .set_read_timeout(Some(wait.max(Duration::from_millis(1))))?;
         let mut buf = [0u8; 65_536];
-        let n = match self.socket.recv(&mut buf) {
-            Ok(n) => n,
-            Err(e)
-                if matches!(
-                    e.kind(),
-                    io::ErrorKind::WouldBlock
-                        | io::ErrorKind::TimedOut
-                        | io::ErrorKind::ConnectionRefused
-                ) =>
-            {
-                return Ok(FromServer::Nothing)
-            }
-            Err(e) => return Err(e),
+        let Some((n, _)) = receive_within(&self.socket, &mut buf, wait)? else {
+            return Ok(FromServer::Nothing);
         };
         let Ok(envelope) = Envelope::decode(&buf[..n], EnvelopeKind::WorldModel, &self.key) else {
             // Not from our server: ignored.

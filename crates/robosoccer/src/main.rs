@@ -920,12 +920,9 @@ fn play_match(args: MatchArgs) -> ExitCode {
 }
 
 fn run_sim(args: SimArgs) -> ExitCode {
-    let field: FieldProfile = match args.field.parse() {
+    let field = match field_profile(&args.field) {
         Ok(f) => f,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     let config = robosoccer::ssl_sim::ServeConfig {
         field,
@@ -962,12 +959,9 @@ fn run_sim(args: SimArgs) -> ExitCode {
 }
 
 fn run_play(args: PlayArgs2) -> ExitCode {
-    let field: FieldProfile = match args.field.parse() {
+    let field = match field_profile(&args.field) {
         Ok(f) => f,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     let team = if args.team == "blue" {
         field::TeamColor::Blue
@@ -1273,9 +1267,9 @@ fn run_agent(args: AgentArgs) -> ExitCode {
         Ok(key) => key,
         Err(e) => return fail(e.to_string()),
     };
-    let field: FieldProfile = match args.field.parse() {
+    let field = match field_profile(&args.field) {
         Ok(f) => f,
-        Err(e) => return fail(format!("{e}")),
+        Err(code) => return code,
     };
     let agreement = match &args.team_config {
         Some(path) => match std::fs::read_to_string(path) {

@@ -3,7 +3,7 @@
 
 use serde_json::Value;
 use std::net::UdpSocket;
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, Stdio};
 
 fn free_port() -> u16 {
     UdpSocket::bind("127.0.0.1:0")
@@ -13,34 +13,36 @@ fn free_port() -> u16 {
         .port()
 }
 
+/// A `robosoccer play` client printing its report as JSON.
+fn spawn_play(team: &str, name: &str, vision: &str, referee: &str, commands: &str) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_robosoccer"))
+        .args([
+            "play",
+            "--team",
+            team,
+            "--team-name",
+            name,
+            "--vision",
+            vision,
+            "--referee",
+            referee,
+            "--commands",
+            commands,
+            "--json",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
 #[test]
 fn two_ssl_clients_play_a_minute_through_our_ssl_simulator() {
     let bin = env!("CARGO_BIN_EXE_robosoccer");
     let [vb, vy, rb, ry, cb, cy] = [0; 6].map(|_| format!("127.0.0.1:{}", free_port()));
-    let play = |team: &str, name: &str, vision: &str, referee: &str, commands: &str| {
-        Command::new(bin)
-            .args([
-                "play",
-                "--team",
-                team,
-                "--team-name",
-                name,
-                "--vision",
-                vision,
-                "--referee",
-                referee,
-                "--commands",
-                commands,
-                "--json",
-            ])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap()
-    };
     // The clients listen first, then the simulator plays 60 s at six times real time.
-    let blue = play("blue", "cmunited", &vb, &rb, &cb);
-    let yellow = play("yellow", "chaser", &vy, &ry, &cy);
+    let blue = spawn_play("blue", "cmunited", &vb, &rb, &cb);
+    let yellow = spawn_play("yellow", "chaser", &vy, &ry, &cy);
     std::thread::sleep(std::time::Duration::from_millis(300));
     let serve = Command::new(bin)
         .args([
@@ -232,28 +234,10 @@ fn vision_and_referee_over_multicast_in_a_network_namespace() {
 fn lockstep_serving_with_camera_vision_loses_no_frame_at_full_speed() {
     let bin = env!("CARGO_BIN_EXE_robosoccer");
     let [vb, vy, rb, ry, cb, cy, sc, gs] = [0; 8].map(|_| format!("127.0.0.1:{}", free_port()));
-    let play = |team: &str, vision: &str, referee: &str, commands: &str| {
-        Command::new(bin)
-            .args([
-                "play",
-                "--team",
-                team,
-                "--team-name",
-                "cmunited",
-                "--vision",
-                vision,
-                "--referee",
-                referee,
-                "--commands",
-                commands,
-                "--json",
-            ])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap()
-    };
-    let clients = [play("blue", &vb, &rb, &cb), play("yellow", &vy, &ry, &cy)];
+    let clients = [
+        spawn_play("blue", "cmunited", &vb, &rb, &cb),
+        spawn_play("yellow", "cmunited", &vy, &ry, &cy),
+    ];
     std::thread::sleep(std::time::Duration::from_millis(300));
     let serve = Command::new(bin)
         .args([

@@ -88,39 +88,12 @@ impl Team for Cmunited {
     }
 
     fn brain(&self, number: u8, profile: &Profile) -> Box<dyn Brain> {
-        let roles = Roles::of_formation(&self.agreement, &self.agreement.default_formation)
-            .unwrap_or(Roles {
-                formation: String::new(),
-                positions: Vec::new(),
-            });
-        Box::new(CmunitedBrain {
-            number: number as usize,
-            // One brain reports the team's decisions; all of them make the same ones.
-            reporter: number == 1,
-            agreement: self.agreement.clone(),
-            without: self.without,
-            roles,
-            modes: Modes::default(),
-            unsticker: Unsticker::default(),
-            gains: ControlGains::default(),
-            model: profile.robot,
-            field: profile.field,
-            bodies: Bodies {
-                robot_half_length: RobotFrame::Base.length() / 2.0,
-                robot_radius: RobotFrame::Base.bounding_radius(),
-                ball_radius: profile.ball.radius(),
-            },
-            scale: field_scale(profile),
-            last_command_speed: 0.0,
-            now: 0.0,
-            events: Vec::new(),
-            rules: profile.rules,
-            stuck: StuckWatch {
-                anchor: Vec2::zeros(),
-                since: 0.0,
-            },
-            committed: None,
-        })
+        Box::new(CmunitedBrain::new(
+            number as usize,
+            self.agreement.clone(),
+            self.without,
+            profile,
+        ))
     }
 }
 
@@ -194,6 +167,47 @@ struct StuckWatch {
 }
 
 impl CmunitedBrain {
+    fn new(
+        number: usize,
+        agreement: LockerRoom,
+        without: Ablations,
+        profile: &Profile,
+    ) -> CmunitedBrain {
+        let roles =
+            Roles::of_formation(&agreement, &agreement.default_formation).unwrap_or(Roles {
+                formation: String::new(),
+                positions: Vec::new(),
+            });
+        CmunitedBrain {
+            number,
+            // One brain reports the team's decisions; all of them make the same ones.
+            reporter: number == 1,
+            agreement,
+            without,
+            roles,
+            modes: Modes::default(),
+            unsticker: Unsticker::default(),
+            gains: ControlGains::default(),
+            model: profile.robot,
+            field: profile.field,
+            bodies: Bodies {
+                robot_half_length: RobotFrame::Base.length() / 2.0,
+                robot_radius: RobotFrame::Base.bounding_radius(),
+                ball_radius: profile.ball.radius(),
+            },
+            scale: field_scale(profile),
+            last_command_speed: 0.0,
+            now: 0.0,
+            events: Vec::new(),
+            rules: profile.rules,
+            stuck: StuckWatch {
+                anchor: Vec2::zeros(),
+                since: 0.0,
+            },
+            committed: None,
+        }
+    }
+
     fn tactics(&self) -> &Tactics {
         &self.agreement.tactics
     }
@@ -674,11 +688,6 @@ mod tests {
     #[test]
     fn without_prediction_the_skills_see_a_ball_standing_still() {
         let profile = FieldProfile::Robocup97.profile();
-        let team = Cmunited::new(
-            LockerRoom::cmunited97(),
-            Ablations::NONE.without(Idea::Prediction),
-        );
-        let _ = team.brain(1, &profile);
         let ball = BallEstimate {
             position: Vec2::new(100.0, 0.0),
             velocity: Vec2::new(500.0, 0.0),
@@ -793,33 +802,6 @@ mod tests {
     }
 
     fn test_brain(profile: &Profile) -> CmunitedBrain {
-        let agreement = LockerRoom::cmunited97();
-        CmunitedBrain {
-            number: 1,
-            reporter: true,
-            roles: Roles::of_formation(&agreement, &agreement.default_formation).unwrap(),
-            agreement,
-            without: Ablations::NONE,
-            modes: Modes::default(),
-            unsticker: Unsticker::default(),
-            gains: ControlGains::default(),
-            model: profile.robot,
-            field: profile.field,
-            bodies: Bodies {
-                robot_half_length: 50.0,
-                robot_radius: 70.0,
-                ball_radius: 21.0,
-            },
-            scale: field_scale(profile),
-            last_command_speed: 0.0,
-            now: 0.0,
-            events: Vec::new(),
-            rules: profile.rules,
-            stuck: StuckWatch {
-                anchor: Vec2::zeros(),
-                since: 0.0,
-            },
-            committed: None,
-        }
+        CmunitedBrain::new(1, LockerRoom::cmunited97(), Ablations::NONE, profile)
     }
 }
