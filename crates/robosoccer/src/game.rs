@@ -3,13 +3,16 @@
 
 use crate::agents::{AgentError, AgentSpec, Agents, ProcessAgents};
 use crate::report::MatchReport;
-use field::{DetectionFrame, FieldProfile, Pose, Profile, RobotCommand, RobotId, TeamColor};
+use field::{
+    CameraFrame, DetectionFrame, FieldProfile, Pose, Profile, RobotCommand, RobotId, TeamColor,
+    WorldState,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use sim::{perception, DetectionNoise, MatchEvent, MatchEventKind, Referee, SimConfig, Simulator};
 use std::time::{Duration, Instant};
-use team::{team_by_name, Brain, Team, TeamEvent, TeamOptions, UnknownTeam};
+use team::{team_by_name, Brain, Team, TeamEvent, TeamOptions, Thought, UnknownTeam};
 use tracking::{Association, IdentityAudit, Situation, Tracker, TrackerConfig, WorldModel};
 
 /// What the agents perceive the world through.
@@ -122,6 +125,14 @@ pub struct Match {
     frame: u64,
     /// Frames in which the command server's socket failed.
     server_errors: u64,
+    /// The state the referee judged in the last frame (before any restart it made).
+    judged: WorldState,
+    /// The world models the teams decided the last frame on (blue, yellow).
+    models: Option<[WorldModel; 2]>,
+    /// The last camera frame (`camera` perception).
+    camera_frame: Option<CameraFrame>,
+    /// A robot driven from outside (the joystick), and its command.
+    driven: Option<(RobotId, RobotCommand)>,
 }
 
 impl Match {
@@ -164,6 +175,7 @@ impl Match {
         };
         let trackers = TeamColor::BOTH.map(|c| Tracker::new(c, &profile, tracker_config));
         let mut game = Match {
+            judged: sim.state(),
             config,
             profile,
             sim,
@@ -181,6 +193,9 @@ impl Match {
             agents: None,
             frame: 0,
             server_errors: 0,
+            models: None,
+            camera_frame: None,
+            driven: None,
         };
         if game.config.agents != Agents::InProcess {
             let mut specs = Vec::new();
@@ -219,6 +234,7 @@ impl Match {
         }
         let events = game.referee.start(&mut game.sim);
         game.events.extend(events);
+        game.judged = game.sim.state();
         Ok(game)
     }
 
@@ -278,13 +294,15 @@ impl Match {
                     Some((renderer, vision)) => {
                         let (image, _, _) = renderer.render(&state);
                         // The renderer makes frames of the configured size.
-                        vision
+                        let seen = vision
                             .process(&image)
                             .map(|seen| seen.detection_frame(state.t))
                             .unwrap_or_else(|_| DetectionFrame {
                                 t: state.t,
                                 ..Default::default()
-                            })
+                            });
+                        self.camera_frame = Some(image);
+                        seen
                     }
                     None => perception::detect(
                         &state,
@@ -348,6 +366,15 @@ impl Match {
         for (color, event) in team_events {
             self.team_event(color, event, state.t);
         }
+        if let Some((robot, command)) = self.driven {
+            // The joystick replaces the brain's command; the brain still thinks.
+            for (id, c) in &mut decided {
+                if *id == robot {
+                    *c = command;
+                }
+            }
+        }
+        self.models = Some(models);
         for (id, command) in decided {
             if self.sim.command(id, command).is_err() {
                 self.refused_commands += 1;
@@ -355,8 +382,50 @@ impl Match {
             }
         }
         self.sim.step_frame();
+        self.judged = self.sim.state();
         let events = self.referee.update(&mut self.sim);
         self.events.extend(events);
+    }
+
+    /// The state the referee judged in the last frame: where a goal was scored, before
+    /// the kick-off reset that followed it.
+    pub fn judged_state(&self) -> &WorldState {
+        &self.judged
+    }
+
+    /// The world models the teams decided the last frame on (blue, yellow).
+    pub fn world_models(&self) -> Option<&[WorldModel; 2]> {
+        self.models.as_ref()
+    }
+
+    /// The last frame of the simulated camera (`camera` perception).
+    pub fn camera_frame(&self) -> Option<&CameraFrame> {
+        self.camera_frame.as_ref()
+    }
+
+    /// The camera's calibration (`camera` perception).
+    pub fn camera_calibration(&self) -> Option<&field::Calibration> {
+        self.camera.as_ref().map(|(r, _)| r.calibration())
+    }
+
+    /// What each in-process brain made of the last frame (brains in agent processes do
+    /// not say).
+    pub fn thoughts(&self) -> Vec<(RobotId, Thought)> {
+        let mut out = Vec::new();
+        for color in TeamColor::BOTH {
+            for (n, brain) in self.brains[color.index()].iter().enumerate() {
+                if let Some(t) = brain.thought() {
+                    out.push((RobotId::new(color, n as u8), t));
+                }
+            }
+        }
+        out
+    }
+
+    /// Hands `robot` to an outside driver: from the next frame on it gets `command`
+    /// instead of its brain's (`None` gives it back).
+    pub fn drive(&mut self, robot: Option<(RobotId, RobotCommand)>) {
+        self.driven = robot;
     }
 
     /// Records a team decision as a match event; a formation change also changes the

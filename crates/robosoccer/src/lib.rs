@@ -33,6 +33,7 @@ pub mod ssl_play;
 pub mod ssl_sim;
 pub mod tournament;
 pub mod track;
+pub mod view;
 
 pub use game::{Match, MatchConfig, MatchError, Perception};
 pub use report::MatchReport;

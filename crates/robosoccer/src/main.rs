@@ -9,7 +9,7 @@ use field::FieldProfile;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use robosoccer::agents::Agents;
 use robosoccer::tournament::{self, Shard};
-use robosoccer::{bench, camera_io, scenario, track, Match, MatchConfig, Perception};
+use robosoccer::{bench, camera_io, scenario, track, view, Match, MatchConfig, Perception};
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::net::SocketAddr;
@@ -58,6 +58,9 @@ enum Command {
     Server(ServerArgs),
     /// One robot's brain as its own process, playing through a command server.
     Agent(AgentArgs),
+    /// Replay a recorded match in the web viewer: our match log (`match --record`) or
+    /// an SSL log file.
+    View(ViewArgs),
     /// Play many seeded matches against one or more opponents, in parallel, and report
     /// the standings (`tournament merge FILES...` adds up shard reports).
     Tournament(TournamentArgs),
@@ -553,6 +556,28 @@ struct MatchArgs {
     /// ten times a second (`robosoccer log`, the SSL log tools).
     #[arg(long, value_name = "FILE")]
     log: Option<PathBuf>,
+    /// Watch the match in the web viewer at ADDR (127.0.0.1:8080 when no ADDR is given):
+    /// it plays in real time, at the speed chosen in the page, and the page stays up
+    /// after the final whistle (Ctrl-C ends it).
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8080")]
+    view: Option<SocketAddr>,
+    /// Hand home (blue) robot ROBOT to the keyboard: arrow keys in the page and in the
+    /// terminal; the match plays in real time.
+    #[arg(long, value_name = "ROBOT")]
+    drive: Option<u8>,
+    /// Write our match log: the scene and every frame as the viewer draws it, one JSON
+    /// object a line (`robosoccer view FILE`).
+    #[arg(long, value_name = "FILE")]
+    record: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct ViewArgs {
+    /// Our match log (`match --record FILE`) or an SSL log file (plain or gzip).
+    file: PathBuf,
+    /// Where the page is served.
+    #[arg(long, default_value = "127.0.0.1:8080")]
+    addr: SocketAddr,
 }
 
 #[derive(Args)]
@@ -699,6 +724,7 @@ fn main() -> ExitCode {
         Command::Match(args) => play_match(args),
         Command::Server(args) => run_server(args),
         Command::Log(command) => run_log(command),
+        Command::View(args) => run_view(args),
         Command::Sim(args) => run_sim(args),
         Command::Play(args) => run_play(args),
         Command::Agent(args) => run_agent(args),
@@ -865,6 +891,32 @@ fn play_match(args: MatchArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    let robots = game.profile().robots_per_team;
+    if let Some(n) = args.drive.filter(|&n| n as usize >= robots) {
+        eprintln!(
+            "error: --drive {n}: the home team has robots 0 to {}",
+            robots - 1
+        );
+        return ExitCode::from(2);
+    }
+    let driven = args
+        .drive
+        .map(|n| field::RobotId::new(field::TeamColor::Blue, n));
+    let mut recorder = match &args.record {
+        Some(path) => {
+            let scene = view::scene_of(&game, driven);
+            match File::create(path).and_then(|f| view::Recorder::new(BufWriter::new(f), &scene)) {
+                Ok(recorder) => Some((path.clone(), recorder)),
+                Err(e) => {
+                    eprintln!("error: cannot write {}: {e}", path.display());
+                    return ExitCode::from(2);
+                }
+            }
+        }
+        None => None,
+    };
+    let mut record_error = None;
+    let live = args.view.is_some() || args.drive.is_some();
     // A progress bar appears only on a terminal, and only for runs that last.
     let bar = ProgressBar::with_draw_target(
         Some((game.duration() * 1000.0) as u64),
@@ -876,7 +928,12 @@ fn play_match(args: MatchArgs) -> ExitCode {
     );
     let started = Instant::now();
     let mut shown = false;
-    let report = game.run(|game| {
+    let mut after_frame = |game: &Match| {
+        if let (Some((_, recorder)), None) = (&mut recorder, &record_error) {
+            if let Err(e) = recorder.record(&view::frame_of(game, false, 1.0, driven)) {
+                record_error = Some(e);
+            }
+        }
         if let (Some((_, out)), Some(frame), None) =
             (&mut detections_out, game.last_detections(), &write_error)
         {
@@ -891,14 +948,44 @@ fn play_match(args: MatchArgs) -> ExitCode {
             }
         }
         let t = game.time();
-        if !shown && started.elapsed().as_secs_f64() > 1.0 {
+        if !live && !shown && started.elapsed().as_secs_f64() > 1.0 {
             bar.set_draw_target(ProgressDrawTarget::stderr());
             shown = true;
         }
         bar.set_position((t * 1000.0) as u64);
         bar.set_message(format!("{t:.0} s"));
-    });
+    };
+    let mut lingering = None;
+    let report = if live {
+        let options = view::LiveOptions {
+            view: args.view,
+            drive: args.drive,
+            terminal_keys: true,
+        };
+        let announce = |addr| {
+            println!("viewer: http://{addr}/");
+            let _ = std::io::stdout().flush();
+        };
+        match view::live(game, &options, &mut after_frame, announce) {
+            Ok((report, viewer)) => {
+                lingering = viewer;
+                report
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    } else {
+        game.run(&mut after_frame)
+    };
     bar.finish_and_clear();
+    if let Some((path, recorder)) = recorder {
+        if let Some(e) = record_error.or_else(|| recorder.finish().err()) {
+            eprintln!("error: writing {}: {e}", path.display());
+            return ExitCode::from(1);
+        }
+    }
     if let Some((path, mut out)) = detections_out {
         if let Some(e) = write_error.or_else(|| out.flush().err()) {
             eprintln!("error: writing {}: {e}", path.display());
@@ -916,7 +1003,41 @@ fn play_match(args: MatchArgs) -> ExitCode {
     } else {
         println!("{}", report.summary());
     }
+    if let Some(viewer) = lingering {
+        let _ = std::io::stdout().flush();
+        eprintln!(
+            "the match is over; the viewer stays at http://{}/ (Ctrl-C ends it)",
+            viewer.addr()
+        );
+        loop {
+            // Nobody can change a finished match: controls are read and dropped.
+            let _ = viewer.take_controls();
+            std::thread::sleep(std::time::Duration::from_millis(200));
+        }
+    }
     ExitCode::SUCCESS
+}
+
+fn run_view(args: ViewArgs) -> ExitCode {
+    let recording = match view::load_recording(&args.file) {
+        Ok(recording) => recording,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let frames = recording.frames.len();
+    let announce = |addr| {
+        println!("viewer: http://{addr}/ ({frames} frames)");
+        let _ = std::io::stdout().flush();
+    };
+    match view::replay(&recording, args.addr, announce, || false) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
 }
 
 fn run_sim(args: SimArgs) -> ExitCode {

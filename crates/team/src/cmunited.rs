@@ -15,12 +15,12 @@
 //! [`Ablations`] switch single ideas off to measure what each is worth.
 
 use crate::ablation::{Ablations, Idea};
-use crate::evaluation::{choose_kick, Kick};
+use crate::evaluation::{choose_kick, kick_options, Kick};
 use crate::formation::{LockerRoom, PositionClass, Tactics};
 use crate::goalkeeper::goalkeeper_target;
 use crate::modes::{Mode, Modes};
 use crate::roles::Roles;
-use crate::{Brain, Team, TeamEvent};
+use crate::{Brain, KickOption, KickThought, Team, TeamEvent, Thought};
 use field::{normalize_angle, Field, Pose, Profile, RobotCommand, RobotFrame, RobotModel, Vec2};
 use skills::{
     go_to_point, go_to_pose, handle_ball, intermediate_target, within_limits, BallAction, Bodies,
@@ -123,6 +123,9 @@ struct CmunitedBrain {
     stuck: StuckWatch,
     /// The active robot and the kick it is lining up.
     committed: Option<(usize, Kick)>,
+    /// The last frame's reasoning (seen attacking +x), and the side really attacked.
+    thought: Thought,
+    attack_sign: f64,
 }
 
 /// A world model seen from the side that attacks +x (positions turned by half a turn for
@@ -154,6 +157,8 @@ fn attacking_plus_x(world: &WorldModel) -> WorldModel {
 struct Plan {
     modes: Vec<Mode>,
     kick: Option<Kick>,
+    /// The kick and the alternatives weighed, for the viewer.
+    kick_thought: Option<KickThought>,
     /// The robot that waits for a stuck-ball restart, and where.
     restart: Option<(usize, Pose)>,
 }
@@ -205,6 +210,8 @@ impl CmunitedBrain {
                 since: 0.0,
             },
             committed: None,
+            thought: Thought::default(),
+            attack_sign: 1.0,
         }
     }
 
@@ -290,7 +297,7 @@ impl CmunitedBrain {
         let f = self.field;
         let goal = Vec2::new(f.half_length(), 0.0);
         let opponents: Vec<Vec2> = world.opponents.iter().map(|r| r.position).collect();
-        let kick = closest.map(|a| {
+        let weighed = closest.map(|a| {
             let receivers: Vec<(usize, Vec2)> = if self.without.uses(Idea::Passing) {
                 self.roles
                     .positions
@@ -315,6 +322,25 @@ impl CmunitedBrain {
             let params = self.agreement.evaluation.params();
             let bias = self.agreement.evaluation.pass_bias;
             let best = choose_kick(ball.position, goal, &receivers, &opponents, &params, bias);
+            let aim = |k: &Kick| match *k {
+                Kick::Shot { value } => KickOption {
+                    pass_to: None,
+                    aim: self.shot_target(ball.position),
+                    value,
+                },
+                Kick::Pass { to, value } => KickOption {
+                    pass_to: Some(to as u8),
+                    aim: receivers
+                        .iter()
+                        .find(|(n, _)| *n == to)
+                        .map_or(goal, |(_, at)| *at),
+                    value,
+                },
+            };
+            let options = kick_options(ball.position, goal, &receivers, &opponents, &params, bias)
+                .iter()
+                .map(aim)
+                .collect();
             // The robot keeps its kick unless another is clearly better: a choice that
             // flips from frame to frame never gets kicked.
             let kept = self
@@ -324,8 +350,12 @@ impl CmunitedBrain {
                     k.revalued(ball.position, goal, &receivers, &opponents, &params, bias)
                 })
                 .filter(|k| best.value() <= k.value() * (1.0 + self.tactics().kick_hysteresis));
-            kept.unwrap_or(best)
+            let kick = kept.unwrap_or(best);
+            let chosen = aim(&kick);
+            (kick, KickThought { chosen, options })
         });
+        let kick = weighed.as_ref().map(|(k, _)| *k);
+        let kick_thought = weighed.map(|(_, t)| t);
         self.committed = closest.zip(kick);
         let receiver = match kick {
             Some(Kick::Pass { to, .. }) => Some(to),
@@ -353,6 +383,7 @@ impl CmunitedBrain {
         Plan {
             modes,
             kick,
+            kick_thought,
             restart,
         }
     }
@@ -447,6 +478,8 @@ impl CmunitedBrain {
         } else {
             target
         };
+        self.thought.target = Some(target);
+        self.thought.intermediate = ((aim - target).norm() >= 1.0).then_some(aim);
         let command = match heading {
             Some(h) if (aim - target).norm() < 1.0 => go_to_pose(pose, aim, h, 0.1, &self.gains),
             _ => go_to_point(pose, aim, &self.gains),
@@ -466,9 +499,12 @@ impl CmunitedBrain {
             &self.field,
             &skills::UnstickParams::default(),
         ) {
-            Some(escape) => go_to_point(pose, escape, &self.gains)
-                .map(|c| within_limits(c, &self.model))
-                .unwrap_or(RobotCommand::STOP),
+            Some(escape) => {
+                self.thought.unsticking = true;
+                go_to_point(pose, escape, &self.gains)
+                    .map(|c| within_limits(c, &self.model))
+                    .unwrap_or(RobotCommand::STOP)
+            }
             None => command,
         };
         let (l, r) = command.wheel_speeds(self.model.wheel_base);
@@ -614,10 +650,15 @@ impl CmunitedBrain {
 
 impl Brain for CmunitedBrain {
     fn decide(&mut self, world: &WorldModel) -> RobotCommand {
+        self.attack_sign = world.attack_sign;
         let world = attacking_plus_x(world);
         self.now = world.t;
         // The team's decisions first: every brain keeps them, seen or not.
         let plan = world.ball.map(|ball| self.plan(&world, &ball));
+        self.thought = Thought {
+            position: self.roles.positions.get(self.number).cloned(),
+            ..Thought::default()
+        };
         let Some(me) = world.robot(self.number as u8).copied() else {
             return RobotCommand::STOP;
         };
@@ -641,10 +682,12 @@ impl Brain for CmunitedBrain {
             return self.drive(&me, &pose, home, None, &obstacles, true);
         };
         if self.class(self.number) == Some(PositionClass::Goalkeeper) {
+            self.thought.mode = Some("goalkeeper".into());
             return self.goalkeeper(&me, &pose, &ball);
         }
         if let Some((taker, wait)) = plan.restart {
             if taker == self.number {
+                self.thought.mode = Some("restart".into());
                 return self.drive(
                     &me,
                     &pose,
@@ -655,13 +698,17 @@ impl Brain for CmunitedBrain {
                 );
             }
         }
-        match plan
+        let mode = plan
             .modes
             .get(self.number)
             .copied()
-            .unwrap_or(Mode::Inactive)
-        {
-            Mode::Active => self.active(&world, &me, &pose, &ball, plan.kick, &obstacles),
+            .unwrap_or(Mode::Inactive);
+        self.thought.mode = Some(mode.name().into());
+        match mode {
+            Mode::Active => {
+                self.thought.kick = plan.kick_thought;
+                self.active(&world, &me, &pose, &ball, plan.kick, &obstacles)
+            }
             Mode::Auxiliary => self.auxiliary(&me, &pose, &ball, &obstacles),
             // Near the own goal a defender joins the active robot against the ball, so
             // that a crowd of opponents is held up rather than pushed through.
@@ -669,6 +716,7 @@ impl Brain for CmunitedBrain {
                 if self.class(self.number) == Some(PositionClass::Defender)
                     && ball.position.x < -self.field.half_length() + self.tactics().jam_depth =>
             {
+                self.thought.mode = Some("defending".into());
                 self.active(&world, &me, &pose, &ball, None, &obstacles)
             }
             Mode::Inactive => self.inactive(&me, &pose, &ball, &obstacles),
@@ -677,6 +725,10 @@ impl Brain for CmunitedBrain {
 
     fn take_events(&mut self) -> Vec<TeamEvent> {
         std::mem::take(&mut self.events)
+    }
+
+    fn thought(&self) -> Option<Thought> {
+        Some(self.thought.clone().turned(self.attack_sign))
     }
 }
 
@@ -799,6 +851,41 @@ mod tests {
         };
         fixed.decide(&world(Vec2::new(900.0, 500.0), &lineup, level));
         assert!(fixed.take_events().is_empty());
+    }
+
+    #[test]
+    fn the_active_robot_says_which_kick_it_chose_among_which() {
+        let profile = FieldProfile::Robocup97.profile();
+        // Robot 1 (the defender) is nearest the ball and active.
+        let mut lineup = LINEUP;
+        lineup[1] = Vec2::new(-300.0, 0.0);
+        let ball = Vec2::new(-250.0, 0.0);
+        let mut brain = test_brain(&profile);
+        brain.decide(&world(ball, &lineup, tracking::Situation::default()));
+        let thought = brain.thought().unwrap_or_default();
+        assert_eq!(thought.mode.as_deref(), Some("active"));
+        assert_eq!(thought.position.as_deref(), Some("defender"));
+        let kick = thought
+            .kick
+            .clone()
+            .unwrap_or_else(|| panic!("no kick in {thought:?}"));
+        assert_eq!(kick.options[0].pass_to, None, "the shot comes first");
+        let best = kick.options.iter().map(|o| o.value).fold(0.0, f64::max);
+        assert!(kick.chosen.value >= best / 1.5 && kick.chosen.value <= best);
+        // The same robot on a team attacking -x: the same reasoning, half a turn round.
+        let mut turned = world(-ball, &lineup.map(|p| -p), tracking::Situation::default());
+        turned.attack_sign = -1.0;
+        for r in &mut turned.ours {
+            r.heading = Some(std::f64::consts::PI);
+        }
+        let mut other = test_brain(&profile);
+        other.decide(&turned);
+        let (a, b) = (
+            brain.thought().unwrap_or_default(),
+            other.thought().unwrap_or_default(),
+        );
+        let (ta, tb) = (a.target.unwrap_or_default(), b.target.unwrap_or_default());
+        assert!((ta + tb).norm() < 1e-6, "{ta:?} vs {tb:?}");
     }
 
     fn test_brain(profile: &Profile) -> CmunitedBrain {

@@ -161,16 +161,36 @@ pub fn choose_kick(
     params: &EvaluationParams,
     pass_bias: f64,
 ) -> Kick {
-    let mut best = Kick::Shot {
+    let options = kick_options(ball, goal, receivers, opponents, params, pass_bias);
+    // The first of the best: the shot when a pass only ties it.
+    options
+        .into_iter()
+        .fold(None::<Kick>, |best, k| match best {
+            Some(b) if b.value() >= k.value() => Some(b),
+            _ => Some(k),
+        })
+        .unwrap_or(Kick::Shot { value: 0.0 })
+}
+
+/// Every kick [`choose_kick`] weighs, the shot first, each with its value: what the
+/// viewer shows beside the chosen one.
+pub fn kick_options(
+    ball: Vec2,
+    goal: Vec2,
+    receivers: &[(usize, Vec2)],
+    opponents: &[Vec2],
+    params: &EvaluationParams,
+    pass_bias: f64,
+) -> Vec<Kick> {
+    let shot = Kick::Shot {
         value: shot_value(ball, goal, opponents, params),
     };
-    for &(to, at) in receivers {
-        let value = biased_pass_value(ball, at, goal, opponents, params, pass_bias);
-        if value > best.value() {
-            best = Kick::Pass { to, value };
-        }
-    }
-    best
+    std::iter::once(shot)
+        .chain(receivers.iter().map(|&(to, at)| Kick::Pass {
+            to,
+            value: biased_pass_value(ball, at, goal, opponents, params, pass_bias),
+        }))
+        .collect()
 }
 
 /// A pass's value with the proximity bias of [`choose_kick`].

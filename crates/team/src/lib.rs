@@ -30,7 +30,7 @@ pub mod roles;
 pub use ablation::{Ablations, Idea};
 pub use formation::LockerRoom;
 
-use field::{Pose, Profile, RobotCommand, RobotFrame};
+use field::{Pose, Profile, RobotCommand, RobotFrame, Vec2};
 use tracking::WorldModel;
 
 /// One robot's mind.
@@ -42,6 +42,65 @@ pub trait Brain: Send {
     /// switches), for the match report. One brain of a team reports them.
     fn take_events(&mut self) -> Vec<TeamEvent> {
         Vec::new()
+    }
+
+    /// What the brain made of the last frame, for the viewer; `None` for brains that do
+    /// not say.
+    fn thought(&self) -> Option<Thought> {
+        None
+    }
+}
+
+/// One robot's reasoning in the last frame, in field coordinates (mm): what the viewer
+/// draws over the robot.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Thought {
+    /// The position (role) it plays, e.g. `left-forward`.
+    pub position: Option<String>,
+    /// `active`, `auxiliary`, `inactive`, `goalkeeper`, `restart` or `defending`.
+    pub mode: Option<String>,
+    /// Where it is going.
+    pub target: Option<Vec2>,
+    /// The intermediate target of obstacle avoidance, when it steers round someone.
+    pub intermediate: Option<Vec2>,
+    /// It is backing out of a jam (unsticking).
+    pub unsticking: bool,
+    /// The active robot's kick: the chosen one and every alternative it weighed.
+    pub kick: Option<KickThought>,
+}
+
+/// A kick the active robot weighed: a shot (no receiver) or a pass, where it aims and
+/// its value (obstruction-free indices, with the pass bias).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct KickOption {
+    pub pass_to: Option<u8>,
+    pub aim: Vec2,
+    pub value: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct KickThought {
+    pub chosen: KickOption,
+    pub options: Vec<KickOption>,
+}
+
+impl Thought {
+    /// The same thought with every point turned by half a turn (a brain that reasons as
+    /// if attacking +x, on a team attacking -x).
+    pub fn turned(mut self, attack_sign: f64) -> Thought {
+        if attack_sign >= 0.0 {
+            return self;
+        }
+        let turn = |p: &mut Option<Vec2>| *p = p.map(|v| -v);
+        turn(&mut self.target);
+        turn(&mut self.intermediate);
+        if let Some(k) = &mut self.kick {
+            k.chosen.aim = -k.chosen.aim;
+            for o in &mut k.options {
+                o.aim = -o.aim;
+            }
+        }
+        self
     }
 }
 

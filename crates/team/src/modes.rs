@@ -18,6 +18,16 @@ pub enum Mode {
     Inactive,
 }
 
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Active => "active",
+            Mode::Auxiliary => "auxiliary",
+            Mode::Inactive => "inactive",
+        }
+    }
+}
+
 /// The modes of one frame, and what they remember for the next.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Modes {
