@@ -20,6 +20,8 @@
 //! - [`ssl_play`]: a team as an SSL client (`robosoccer play`).
 //! - [`tournament`]: many seeded matches in parallel, standings with confidence
 //!   intervals, shards and their merging (`robosoccer tournament`).
+//! - [`view`]: matches in the web viewer, live (`match --view`, the joystick of
+//!   `match --drive`) and recorded (`match --record`, `robosoccer view FILE`).
 
 pub mod agents;
 pub mod bench;

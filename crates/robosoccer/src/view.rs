@@ -59,9 +59,8 @@ pub fn scene_of(game: &Match, driven: Option<RobotId>) -> Scene {
         source: "live".into(),
         timeline: None,
         driven,
-        camera_extent: game
-            .camera_frame()
-            .map(|_| viewer::camera::top_view_extent(&profile.field)),
+        camera_extent: (game.config().perception == crate::Perception::Camera)
+            .then(|| viewer::camera::top_view_extent(&profile.field)),
     }
 }
 
@@ -275,7 +274,8 @@ pub struct LiveOptions {
 }
 
 /// Plays `game` in real time (at the page's speed), serving the viewer, calling
-/// `after_frame` after every frame; returns the report and the viewer, still serving.
+/// `after_frame` after every frame; returns the report and the viewer, still serving
+/// (none when the match was left from the keyboard: q, Esc or Ctrl-C).
 pub fn live(
     mut game: Match,
     options: &LiveOptions,
@@ -302,6 +302,7 @@ pub fn live(
     let mut budget = 0.0;
     let mut last = Instant::now();
     let mut publish = true;
+    let mut quit = false;
     while !game.is_finished() {
         let mut steps = 0;
         for control in viewer
@@ -332,6 +333,7 @@ pub fn live(
                 j.set(forward, turn);
             }
             if keys.quit() {
+                quit = true;
                 break;
             }
         }
@@ -362,6 +364,8 @@ pub fn live(
         std::thread::sleep(Duration::from_millis(4));
     }
     drop(keys);
+    // Whoever quit from the keyboard wants the page gone too.
+    let viewer = viewer.filter(|_| !quit);
     if let Some(v) = &viewer {
         // The final whistle: time stands still.
         show(v, &game, true, speed, driven);

@@ -37,6 +37,7 @@ const $ = (id) => document.getElementById(id);
 const canvas = $("field");
 const ctx = canvas.getContext("2d");
 let socket = null;
+let cameraSceneSeen = false;
 let retry = 250;
 
 function connect() {
@@ -103,6 +104,13 @@ function setScene(scene) {
   $("drive-box").hidden = !scene.driven;
   if (scene.driven) $("drive-title").textContent = `You drive ${scene.driven.team} ${scene.driven.number}`;
   $("camera-layer").hidden = !scene.camera_extent;
+  if (scene.camera_extent && !cameraSceneSeen) {
+    // With the camera under the drawing, what vision made of it belongs on top.
+    cameraSceneSeen = true;
+    const box = document.querySelector("[data-layer=detections]");
+    box.checked = true;
+    viewer.layers.detections = true;
+  }
   draw();
 }
 
@@ -212,13 +220,17 @@ function draw() {
   viewer.drawn = drawn;
 }
 
+function cameraUnder() {
+  return !!(viewer.layers.camera && viewer.scene.camera_extent && cameraImage.naturalWidth);
+}
+
 function drawField() {
   const f = viewer.scene.field;
   const s = viewer.transform.scale;
   const hl = f.length / 2;
   const hw = f.width / 2;
   const extent = viewer.scene.camera_extent;
-  if (viewer.layers.camera && extent && cameraImage.complete && cameraImage.naturalWidth) {
+  if (cameraUnder() && cameraImage.complete) {
     const [x0, y0] = px(extent[0], extent[3]);
     const [x1, y1] = px(extent[2], extent[1]);
     ctx.drawImage(cameraImage, x0, y0, x1 - x0, y1 - y0);
@@ -291,7 +303,10 @@ function drawRobot(robot) {
     ctx.strokeRect(-length / 2 - 3, -width / 2 - 3, length + 6, width + 6);
   }
   ctx.fillStyle = COLORS[robot.team];
+  // Over the camera frame the bodies let the camera's robots show through.
+  ctx.globalAlpha = cameraUnder() ? 0.55 : 1;
   ctx.fillRect(-length / 2, -width / 2, length, width);
+  ctx.globalAlpha = 1;
   ctx.strokeStyle = "#111";
   ctx.lineWidth = 1;
   ctx.strokeRect(-length / 2, -width / 2, length, width);
@@ -423,8 +438,12 @@ cameraImage.onload = cameraImage.onerror = () => {
   cameraLoading = false;
   requestDraw();
 };
+let cameraAsked = 0;
 function loadCamera(number) {
-  if (cameraLoading || number === cameraShown) return;
+  // A few images a second: each is made for the asking.
+  const now = performance.now();
+  if (cameraLoading || number === cameraShown || now - cameraAsked < 200) return;
+  cameraAsked = now;
   cameraLoading = true;
   cameraShown = number;
   cameraImage.src = `camera.png?n=${number}`;

@@ -32,7 +32,7 @@ const MAX_PENDING_CONTROLS: usize = 1024;
 /// The largest message a client may send, bytes.
 const MAX_CLIENT_MESSAGE: usize = 4096;
 /// The top view's width, pixels.
-const CAMERA_WIDTH: u32 = 800;
+const CAMERA_WIDTH: u32 = 640;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ViewerError {
