@@ -76,12 +76,15 @@ pub fn frame_of(game: &Match, paused: bool, speed: f64, driven: Option<RobotId>)
         .map(|r| RobotView {
             team: r.id.team,
             id: r.id.number,
-            x: r.pose.position.x,
-            y: r.pose.position.y,
-            heading: Some(r.pose.heading),
+            x: tenth(r.pose.position.x),
+            y: tenth(r.pose.position.y),
+            heading: Some(thousandth(r.pose.heading)),
             length: r.frame.length(),
             width: r.frame.width(),
-            thought: thoughts.get(&r.id).cloned(),
+            thought: thoughts
+                .get(&r.id)
+                .cloned()
+                .map(|t| t.map_points(|p| field::Vec2::new(tenth(p.x), tenth(p.y)), thousandth)),
             driven: driven == Some(r.id),
         })
         .collect();
@@ -101,12 +104,22 @@ pub fn frame_of(game: &Match, paused: bool, speed: f64, driven: Option<RobotId>)
         paused,
         speed,
         robots,
-        ball: Some([state.ball.position.x, state.ball.position.y]),
+        ball: Some([tenth(state.ball.position.x), tenth(state.ball.position.y)]),
         predicted,
         events: recent.iter().map(event_view).collect(),
         detections: game.last_detections().map(detections_of),
         camera: game.camera_frame().map(|_| game_frame_number(game)),
     }
+}
+
+/// Millimetres to a tenth, radians and values to a thousandth: what a drawing needs, in
+/// a third of the characters.
+fn tenth(v: f64) -> f64 {
+    (v * 10.0).round() / 10.0
+}
+
+fn thousandth(v: f64) -> f64 {
+    (v * 1000.0).round() / 1000.0
 }
 
 fn game_frame_number(game: &Match) -> u64 {
@@ -119,15 +132,23 @@ fn predicted_path(ball: tracking::BallEstimate) -> Vec<[f64; 2]> {
     (0..=n)
         .map(|i| {
             let p = ball.predict(i as f64 * step);
-            [p.x, p.y]
+            [tenth(p.x), tenth(p.y)]
         })
         .collect()
 }
 
 fn detections_of(frame: &field::DetectionFrame) -> Detections {
     Detections {
-        balls: frame.balls.iter().map(|b| [b.x, b.y]).collect(),
-        robots: frame.robots.iter().map(|r| (r.team, [r.x, r.y])).collect(),
+        balls: frame
+            .balls
+            .iter()
+            .map(|b| [b.x.round(), b.y.round()])
+            .collect(),
+        robots: frame
+            .robots
+            .iter()
+            .map(|r| (r.team, [r.x.round(), r.y.round()]))
+            .collect(),
     }
 }
 
@@ -194,19 +215,40 @@ pub fn event_view(event: &MatchEvent) -> EventView {
     }
 }
 
-/// Our match log: the scene, then a frame a line, each the message the viewer sends.
+/// Our match log: the scene, then a frame a line, each the message the viewer sends,
+/// except that a frame carries only the events new since the frame before (a replay
+/// gives each frame its recent events back) and no raw detections (those are what
+/// `match --log` writes).
 pub struct Recorder<W: Write> {
     out: W,
+    written: Vec<EventView>,
 }
 
 impl<W: Write> Recorder<W> {
     pub fn new(mut out: W, scene: &Scene) -> std::io::Result<Recorder<W>> {
         write_message(&mut out, &viewer::ServerMessage::Scene(scene.clone()))?;
-        Ok(Recorder { out })
+        Ok(Recorder {
+            out,
+            written: Vec::new(),
+        })
     }
 
     pub fn record(&mut self, frame: &Frame) -> std::io::Result<()> {
-        write_message(&mut self.out, &viewer::ServerMessage::Frame(frame.clone()))
+        let new: Vec<EventView> = frame
+            .events
+            .iter()
+            .filter(|e| !self.written.contains(e))
+            .cloned()
+            .collect();
+        self.written.extend(new.iter().cloned());
+        let keep = self.written.len().saturating_sub(4 * RECENT_EVENTS);
+        self.written.drain(..keep);
+        let frame = Frame {
+            events: new,
+            detections: None,
+            ..frame.clone()
+        };
+        write_message(&mut self.out, &viewer::ServerMessage::Frame(frame))
     }
 
     pub fn finish(mut self) -> std::io::Result<W> {
@@ -643,6 +685,11 @@ pub fn replay(
     let viewer = Viewer::start(addr, &recording.scene)?;
     announce(viewer.addr());
     let frames = &recording.frames;
+    let events: &[EventView] = recording
+        .scene
+        .timeline
+        .as_ref()
+        .map_or(&[], |t| &t.events[..]);
     let (start, end) = (frames[0].t, frames[frames.len() - 1].t);
     let mut cursor = start;
     let (mut paused, mut speed) = (false, 1.0);
@@ -684,9 +731,12 @@ pub fn replay(
         last = now;
         let index = at(cursor);
         if shown != Some((index, paused, speed)) {
+            let t = frames[index].t;
+            let upto = events.partition_point(|e| e.t <= t + 1e-9);
             let frame = Frame {
                 paused,
                 speed,
+                events: events[upto.saturating_sub(RECENT_EVENTS)..upto].to_vec(),
                 ..frames[index].clone()
             };
             viewer.publish(&frame);

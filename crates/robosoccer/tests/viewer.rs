@@ -264,21 +264,28 @@ impl Cdp {
     }
 }
 
-/// The server's newest frame, over plain HTTP.
+/// The server's newest frame, over plain HTTP (waiting for the first one).
 fn server_frame(addr: SocketAddr) -> Value {
-    let mut stream = TcpStream::connect(addr).unwrap();
-    stream
-        .set_read_timeout(Some(Duration::from_secs(10)))
+    let deadline = Instant::now() + Duration::from_secs(10);
+    loop {
+        let mut stream = TcpStream::connect(addr).unwrap();
+        stream
+            .set_read_timeout(Some(Duration::from_secs(10)))
+            .unwrap();
+        write!(
+            stream,
+            "GET /frame.json HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
+        )
         .unwrap();
-    write!(
-        stream,
-        "GET /frame.json HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
-    )
-    .unwrap();
-    let mut response = String::new();
-    stream.read_to_string(&mut response).unwrap();
-    let body = response.split("\r\n\r\n").nth(1).unwrap();
-    serde_json::from_str(body).unwrap()
+        let mut response = String::new();
+        stream.read_to_string(&mut response).unwrap();
+        if response.starts_with("HTTP/1.1 200") {
+            let body = response.split("\r\n\r\n").nth(1).unwrap();
+            return serde_json::from_str(body).unwrap();
+        }
+        assert!(Instant::now() < deadline, "no frame: {response}");
+        std::thread::sleep(Duration::from_millis(20));
+    }
 }
 
 /// The colour the page paints at canvas pixel `(x, y)`.
@@ -395,7 +402,10 @@ fn the_live_page_follows_the_match_draws_the_robots_where_they_are_and_pauses() 
         cdp.eval("document.getElementById('score').textContent"),
         score.as_str()
     );
-    assert_eq!(cdp.eval("robosoccerViewer.frame.t"), server["t"]);
+    assert_eq!(
+        cdp.eval("robosoccerViewer.frame.t").as_f64(),
+        server["t"].as_f64()
+    );
 
     // Paused: time stands still, in the page and in the match.
     let clock_paused = cdp.eval("document.getElementById('clock').textContent");
@@ -480,7 +490,7 @@ fn a_replay_seeks_to_a_goal_and_shows_the_ball_in_the_goal() {
         .status()
         .unwrap();
     assert!(status.success());
-    let (_viewer, addr) = serve(&["view", log.to_str().unwrap(), "--addr", "127.0.0.1:0"]);
+    let (viewer, addr) = serve(&["view", log.to_str().unwrap(), "--addr", "127.0.0.1:0"]);
     cdp.open(&format!("http://{addr}/"));
     cdp.wait_for(
         "!!window.robosoccerViewer && robosoccerViewer.framesReceived > 0 \
@@ -529,6 +539,26 @@ fn a_replay_seeks_to_a_goal_and_shows_the_ball_in_the_goal() {
     assert_ne!(
         cdp.eval("document.getElementById('score').textContent"),
         "0 : 0"
+    );
+
+    // The server goes away: the page says so, and finds it again when it is back.
+    drop(viewer);
+    cdp.wait_for(
+        "document.getElementById('status').className.includes('lost') && \
+         document.getElementById('status').textContent.includes('lost')",
+        Duration::from_secs(10),
+    );
+    let received = cdp
+        .eval("robosoccerViewer.framesReceived")
+        .as_u64()
+        .unwrap();
+    let (_again, _) = serve(&["view", log.to_str().unwrap(), "--addr", &addr.to_string()]);
+    cdp.wait_for(
+        &format!(
+            "document.getElementById('status').textContent === 'connected' && \
+             robosoccerViewer.framesReceived > {received}"
+        ),
+        Duration::from_secs(20),
     );
 }
 

@@ -54,18 +54,25 @@ pub trait Brain: Send {
 /// One robot's reasoning in the last frame, in field coordinates (mm): what the viewer
 /// draws over the robot.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct Thought {
     /// The position (role) it plays, e.g. `left-forward`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub position: Option<String>,
     /// `active`, `auxiliary`, `inactive`, `goalkeeper`, `restart` or `defending`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub mode: Option<String>,
     /// Where it is going.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub target: Option<Vec2>,
     /// The intermediate target of obstacle avoidance, when it steers round someone.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub intermediate: Option<Vec2>,
     /// It is backing out of a jam (unsticking).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub unsticking: bool,
     /// The active robot's kick: the chosen one and every alternative it weighed.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub kick: Option<KickThought>,
 }
 
@@ -87,17 +94,26 @@ pub struct KickThought {
 impl Thought {
     /// The same thought with every point turned by half a turn (a brain that reasons as
     /// if attacking +x, on a team attacking -x).
-    pub fn turned(mut self, attack_sign: f64) -> Thought {
+    pub fn turned(self, attack_sign: f64) -> Thought {
         if attack_sign >= 0.0 {
             return self;
         }
-        let turn = |p: &mut Option<Vec2>| *p = p.map(|v| -v);
-        turn(&mut self.target);
-        turn(&mut self.intermediate);
+        self.map_points(|v| -v, |value| value)
+    }
+
+    /// The thought with every point passed through `point` and every kick value through
+    /// `value` (turning it, rounding it for display).
+    pub fn map_points(
+        mut self,
+        point: impl Fn(Vec2) -> Vec2,
+        value: impl Fn(f64) -> f64,
+    ) -> Thought {
+        self.target = self.target.map(&point);
+        self.intermediate = self.intermediate.map(&point);
         if let Some(k) = &mut self.kick {
-            k.chosen.aim = -k.chosen.aim;
-            for o in &mut k.options {
-                o.aim = -o.aim;
+            for o in std::iter::once(&mut k.chosen).chain(k.options.iter_mut()) {
+                o.aim = point(o.aim);
+                o.value = value(o.value);
             }
         }
         self

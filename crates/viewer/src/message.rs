@@ -72,10 +72,10 @@ pub struct RobotView {
     pub length: f64,
     pub width: f64,
     /// What its brain made of the frame: position, mode, targets, kick.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thought: Option<Thought>,
     /// Driven from the keyboard.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub driven: bool,
 }
 
