@@ -837,3 +837,82 @@ mod terminal {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_recording_writes_each_event_once_and_no_detections() {
+        let profile = FieldProfile::Robocup97.profile();
+        let scene = Scene {
+            title: "t".into(),
+            field: profile.field,
+            ball_radius: profile.ball.radius(),
+            teams: ["a".into(), "b".into()],
+            duration: 1.0,
+            source: "live".into(),
+            timeline: None,
+            driven: None,
+            camera_extent: None,
+        };
+        let goal = EventView {
+            t: 0.5,
+            kind: "goal".into(),
+            text: "goal for blue".into(),
+        };
+        let mut recorder = Recorder::new(Vec::new(), &scene).unwrap_or_else(|e| panic!("{e}"));
+        for (t, events) in [
+            (0.4, vec![]),
+            (0.5, vec![goal.clone()]),
+            (0.6, vec![goal.clone()]),
+        ] {
+            let frame = Frame {
+                t,
+                events,
+                detections: Some(Detections::default()),
+                ..Frame::default()
+            };
+            recorder.record(&frame).unwrap_or_else(|e| panic!("{e}"));
+        }
+        let out = String::from_utf8(recorder.finish().unwrap_or_default()).unwrap_or_default();
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(lines.len(), 4);
+        assert!(lines[0].starts_with(r#"{"type":"scene""#));
+        assert_eq!(out.matches("goal for blue").count(), 1);
+        assert!(lines[2].contains("goal for blue"));
+        assert!(lines.iter().all(|l| !l.contains(r#""detections":{"#)));
+    }
+
+    #[test]
+    fn a_joystick_nobody_touches_stops_its_robot() {
+        let mut stick = Joystick::new(RobotId::new(TeamColor::Blue, 2));
+        assert_eq!(stick.command(1000.0), RobotCommand::STOP);
+        stick.set(1.0, -2.0);
+        assert_eq!(
+            stick.command(1000.0),
+            RobotCommand::Velocity {
+                v: 800.0,
+                omega: -4.0
+            }
+        );
+        stick.heard -= 2.0 * JOYSTICK_TIMEOUT;
+        assert_eq!(stick.command(1000.0), RobotCommand::STOP);
+    }
+
+    #[test]
+    fn events_read_as_a_person_would_say_them() {
+        let goal = MatchEvent {
+            t: 3.0,
+            kind: MatchEventKind::Goal {
+                team: TeamColor::Yellow,
+                scorer: Some(4),
+                own_goal: false,
+                passes_before: 3,
+            },
+        };
+        let view = event_view(&goal);
+        assert_eq!(view.kind, "goal");
+        assert_eq!(view.text, "goal for yellow by 4, after 3 passes");
+    }
+}

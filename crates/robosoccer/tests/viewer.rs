@@ -800,3 +800,65 @@ fn the_joystick_in_the_terminal_drives_too() {
     keys.write_all(b"q").unwrap();
     keys.flush().unwrap();
 }
+
+/// `camera` perception: the camera's top view is served for the page to draw under the
+/// field, and the frames carry what vision saw.
+#[test]
+fn in_camera_mode_the_camera_frame_and_the_detections_are_served() {
+    let (_game, addr) = serve(&[
+        "match",
+        "--home",
+        "cmunited",
+        "--away",
+        "chaser",
+        "--perception",
+        "camera",
+        "--duration",
+        "30",
+        "--view",
+        "127.0.0.1:0",
+    ]);
+    let frame = frame_after(addr, &json!({"t": 0.0}), 0.5);
+    let detections = &frame["detections"];
+    assert!(
+        detections["robots"].as_array().unwrap().len() >= 8,
+        "vision saw {detections}"
+    );
+    assert!(frame["camera"].as_u64().is_some());
+    let mut stream = TcpStream::connect(addr).unwrap();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(10)))
+        .unwrap();
+    write!(
+        stream,
+        "GET /camera.png HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
+    let mut response = Vec::new();
+    stream.read_to_end(&mut response).unwrap();
+    let split = response.windows(4).position(|w| w == b"\r\n\r\n").unwrap();
+    assert!(response.starts_with(b"HTTP/1.1 200"));
+    let image = image::load_from_memory(&response[split + 4..]).unwrap();
+    // The top view of the field, the goals and a margin, 640 pixels wide.
+    assert_eq!(image.width(), 640);
+    let extent = (2740.0 + 2.0 * 180.0 + 200.0) / (1525.0 + 200.0);
+    let aspect = image.width() as f64 / image.height() as f64;
+    assert!((aspect - extent).abs() < 0.01, "aspect {aspect}");
+    // The middle of the field is mostly green grass in the camera's view.
+    let rgb = image.to_rgb8();
+    let (h, mut sum, mut n) = (rgb.height(), [0.0f64; 3], 0.0);
+    for x in 100..540 {
+        for y in h / 2 - 100..h / 2 + 100 {
+            let p = rgb.get_pixel(x, y).0;
+            for c in 0..3 {
+                sum[c] += p[c] as f64;
+            }
+            n += 1.0;
+        }
+    }
+    let mean = sum.map(|c| c / n);
+    assert!(
+        mean[1] > mean[0] + 30.0 && mean[1] > mean[2] + 30.0,
+        "{mean:?}"
+    );
+}
