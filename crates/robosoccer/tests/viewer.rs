@@ -466,6 +466,7 @@ fn the_live_page_follows_the_match_draws_the_robots_where_they_are_and_pauses() 
     );
     assert_eq!(stepped["paused"], json!(true));
 
+    assert_eq!(cdp.eval("robosoccerViewer.errors"), json!([]));
     let shot = Path::new(env!("CARGO_TARGET_TMPDIR")).join("viewer.png");
     let png = cdp.screenshot(&shot);
     let image = image::load_from_memory(&png).unwrap();

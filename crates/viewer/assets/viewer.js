@@ -30,8 +30,11 @@ const viewer = {
   layers: {},
   events: [],
   framesReceived: 0,
+  // Script errors, for whoever checks the page.
+  errors: [],
 };
 window.robosoccerViewer = viewer;
+window.addEventListener("error", (e) => viewer.errors.push(String(e.message)));
 
 const $ = (id) => document.getElementById(id);
 const canvas = $("field");
@@ -115,6 +118,11 @@ function setScene(scene) {
 }
 
 function setFrame(frame) {
+  if (viewer.frame && frame.t < viewer.frame.t) {
+    // A replay went back: the events after its time have not happened yet.
+    viewer.events = viewer.events.filter((e) => e.t <= frame.t);
+    renderEvents();
+  }
   viewer.frame = frame;
   viewer.framesReceived += 1;
   $("score").textContent = `${frame.score[0]} : ${frame.score[1]}`;
@@ -125,7 +133,11 @@ function setFrame(frame) {
   if (Number(speed.value) !== frame.speed && document.activeElement !== speed) {
     speed.value = String(frame.speed);
   }
-  if (viewer.scene && viewer.scene.timeline && !draggingTimeline) $("timeline").value = frame.t;
+  const timeline = viewer.scene && viewer.scene.timeline;
+  if (timeline) {
+    if (!draggingTimeline) $("timeline").value = frame.t;
+    $("timeline-time").textContent = `${clock(frame.t)} of ${clock(timeline.end)}`;
+  }
   addEvents(frame.events || []);
   if (viewer.layers.camera && frame.camera != null) loadCamera(frame.camera);
   requestDraw();
@@ -146,9 +158,13 @@ function addEvents(events) {
     added = true;
   }
   if (!added) return;
-  // A replay that jumps back in time shows the events up to its time only.
+  // In time order, however they arrived (a replay may jump).
   viewer.events.sort((a, b) => a.t - b.t);
   viewer.events = viewer.events.slice(-60);
+  renderEvents();
+}
+
+function renderEvents() {
   const list = $("events");
   list.replaceChildren();
   for (const event of viewer.events.slice().reverse()) {
