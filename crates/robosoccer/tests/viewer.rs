@@ -584,6 +584,19 @@ fn recordings_and_ssl_logs_replay_with_their_events() {
     // One scene line and a line per frame (30 Hz).
     let text = std::fs::read_to_string(&ours).unwrap();
     assert_eq!(text.lines().count(), 1 + 40 * 30);
+    // The same seed records the same match, byte for byte.
+    let again = dir.path().join("again.jsonl");
+    let status = Command::new(env!("CARGO_BIN_EXE_robosoccer"))
+        .args([
+            "match", "--home", "cmunited", "--away", "idle", "--seed", "3",
+        ])
+        .args(["--duration", "40", "--record"])
+        .arg(&again)
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert!(std::fs::read(&again).unwrap() == text.as_bytes());
     for (file, source_goals) in [(&ours, true), (&ssl, false)] {
         let (_viewer, addr) = serve(&["view", file.to_str().unwrap(), "--addr", "127.0.0.1:0"]);
         let stream = TcpStream::connect(addr).unwrap();
