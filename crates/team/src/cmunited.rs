@@ -15,7 +15,7 @@
 //! [`Ablations`] switch single ideas off to measure what each is worth.
 
 use crate::ablation::{Ablations, Idea};
-use crate::evaluation::{choose_kick, kick_options, Kick};
+use crate::evaluation::{best_kick, kick_options, Kick};
 use crate::formation::{LockerRoom, PositionClass, Tactics};
 use crate::goalkeeper::goalkeeper_target;
 use crate::modes::{Mode, Modes};
@@ -321,7 +321,8 @@ impl CmunitedBrain {
             };
             let params = self.agreement.evaluation.params();
             let bias = self.agreement.evaluation.pass_bias;
-            let best = choose_kick(ball.position, goal, &receivers, &opponents, &params, bias);
+            let weighed = kick_options(ball.position, goal, &receivers, &opponents, &params, bias);
+            let best = best_kick(&weighed);
             let aim = |k: &Kick| match *k {
                 Kick::Shot { value } => KickOption {
                     pass_to: None,
@@ -337,10 +338,7 @@ impl CmunitedBrain {
                     value,
                 },
             };
-            let options = kick_options(ball.position, goal, &receivers, &opponents, &params, bias)
-                .iter()
-                .map(aim)
-                .collect();
+            let options = weighed.iter().map(aim).collect();
             // The robot keeps its kick unless another is clearly better: a choice that
             // flips from frame to frame never gets kicked.
             let kept = self

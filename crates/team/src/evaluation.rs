@@ -161,15 +161,20 @@ pub fn choose_kick(
     params: &EvaluationParams,
     pass_bias: f64,
 ) -> Kick {
-    let options = kick_options(ball, goal, receivers, opponents, params, pass_bias);
-    // The first of the best: the shot when a pass only ties it.
-    options
-        .into_iter()
-        .fold(None::<Kick>, |best, k| match best {
-            Some(b) if b.value() >= k.value() => Some(b),
-            _ => Some(k),
-        })
-        .unwrap_or(Kick::Shot { value: 0.0 })
+    best_kick(&kick_options(
+        ball, goal, receivers, opponents, params, pass_bias,
+    ))
+}
+
+/// The kick of maximum value among `options`, the first of the best (the shot, when a
+/// pass only ties it); a worthless shot when there are none.
+pub fn best_kick(options: &[Kick]) -> Kick {
+    let mut options = options.iter().copied();
+    let first = options.next().unwrap_or(Kick::Shot { value: 0.0 });
+    options.fold(
+        first,
+        |best, k| if k.value() > best.value() { k } else { best },
+    )
 }
 
 /// Every kick [`choose_kick`] weighs, the shot first, each with its value: what the
