@@ -523,7 +523,7 @@ fn ssl_recording<R: std::io::Read>(
     let mut teams = ["blue".to_string(), "yellow".to_string()];
     // (time, blue, yellow) whenever the score changes, and the first detection's time.
     let mut scores: Vec<(f64, [u32; 2])> = Vec::new();
-    let mut detections: Vec<field::DetectionFrame> = Vec::new();
+    let mut camera_frames: Vec<(f64, ssl::proto::SslDetectionFrame)> = Vec::new();
     let mut t0: Option<i64> = None;
     let mut camera_ids = std::collections::BTreeSet::new();
     for record in log {
@@ -554,7 +554,7 @@ fn ssl_recording<R: std::io::Read>(
                 }
                 if let Some(d) = packet.detection {
                     camera_ids.insert(d.camera_id);
-                    detections.push(crate::track::detection_frame_of(&d, t));
+                    camera_frames.push((t, d));
                 }
             }
             ssl::log::types::REFBOX_2013 => {
@@ -579,7 +579,14 @@ fn ssl_recording<R: std::io::Read>(
         .unwrap_or(FieldProfile::Robocup97);
     let profile = field_profile.profile();
     let field = geometry.unwrap_or(profile.field);
-    // A few cameras' frames of one instant go through the tracker one after the other.
+    // ssl-vision sends a frame per camera: the tracker gets one frame of the whole field
+    // per cycle of the cameras.
+    let mut merger = ssl::merge::CameraMerger::new(camera_ids.len());
+    let detections: Vec<field::DetectionFrame> = camera_frames
+        .into_iter()
+        .filter_map(|(t, d)| merger.push(d).map(|m| (t, m)))
+        .map(|(t, m)| crate::track::detection_frame_of(&m, t))
+        .collect();
     let frames_in = detections
         .into_iter()
         .enumerate()
