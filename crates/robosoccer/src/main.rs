@@ -569,6 +569,10 @@ struct MatchArgs {
     /// object a line (`robosoccer view FILE`).
     #[arg(long, value_name = "FILE")]
     record: Option<PathBuf>,
+    /// The viewer's starting speed, match seconds per wall second (0.25 to 8; the page
+    /// changes it).
+    #[arg(long, default_value_t = 1.0, value_parser = parse_view_speed)]
+    speed: f64,
 }
 
 #[derive(Args)]
@@ -578,6 +582,9 @@ struct ViewArgs {
     /// Where the page is served.
     #[arg(long, default_value = "127.0.0.1:8080")]
     addr: SocketAddr,
+    /// The starting speed, match seconds per wall second (0.25 to 8).
+    #[arg(long, default_value_t = 1.0, value_parser = parse_view_speed)]
+    speed: f64,
 }
 
 #[derive(Args)]
@@ -629,6 +636,14 @@ fn parse_horizon(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(d) if d.is_finite() && d >= 0.0 => Ok(d),
         _ => Err("expected a number of seconds, 0 or more".to_string()),
+    }
+}
+
+fn parse_view_speed(s: &str) -> Result<f64, String> {
+    let (slowest, fastest) = viewer::message::SPEEDS;
+    match s.parse::<f64>() {
+        Ok(v) if (slowest..=fastest).contains(&v) => Ok(v),
+        _ => Err(format!("expected a speed from {slowest} to {fastest}")),
     }
 }
 
@@ -961,6 +976,7 @@ fn play_match(args: MatchArgs) -> ExitCode {
             view: args.view,
             drive: args.drive,
             terminal_keys: true,
+            speed: args.speed,
         };
         let announce = |addr| {
             println!("viewer: http://{addr}/");
@@ -1031,7 +1047,7 @@ fn run_view(args: ViewArgs) -> ExitCode {
         println!("viewer: http://{addr}/ ({frames} frames)");
         let _ = std::io::stdout().flush();
     };
-    match view::replay(&recording, args.addr, announce, || false) {
+    match view::replay(&recording, args.addr, args.speed, announce, || false) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");

@@ -313,6 +313,8 @@ pub struct LiveOptions {
     pub drive: Option<u8>,
     /// Read arrow keys from the terminal too.
     pub terminal_keys: bool,
+    /// The starting speed, match seconds per wall second.
+    pub speed: f64,
 }
 
 /// Plays `game` in real time (at the page's speed), serving the viewer, calling
@@ -334,13 +336,13 @@ pub fn live(
     }
     let mut joystick = driven.map(Joystick::new);
     let keys = match (options.terminal_keys, driven) {
-        (true, Some(_)) => terminal::Keys::start(),
+        (true, Some(robot)) => terminal::Keys::start(robot),
         _ => None,
     };
     let period = game.profile().frame_period();
     let top_speed = game.profile().robot.top_speed;
     let started = Instant::now();
-    let (mut paused, mut speed) = (false, 1.0);
+    let (mut paused, mut speed) = (false, options.speed);
     let mut budget = 0.0;
     let mut last = Instant::now();
     let mut publish = true;
@@ -681,11 +683,12 @@ fn ssl_recording<R: std::io::Read>(
     })
 }
 
-/// Serves `recording` until `stop` says so: plays it at the page's speed, pauses at its
-/// end, seeks and steps as asked. `announce` hears the address.
+/// Serves `recording` until `stop` says so: plays it from `speed` on at the page's speed,
+/// pauses at its end, seeks and steps as asked. `announce` hears the address.
 pub fn replay(
     recording: &Recording,
     addr: SocketAddr,
+    speed: f64,
     mut announce: impl FnMut(SocketAddr),
     stop: impl Fn() -> bool,
 ) -> Result<(), ViewError> {
@@ -699,7 +702,7 @@ pub fn replay(
         .map_or(&[], |t| &t.events[..]);
     let (start, end) = (frames[0].t, frames[frames.len() - 1].t);
     let mut cursor = start;
-    let (mut paused, mut speed) = (false, 1.0);
+    let (mut paused, mut speed) = (false, speed);
     let mut last = Instant::now();
     let mut shown: Option<(usize, bool, f64)> = None;
     // The frame showing at `t`: the last one at or before it.
@@ -774,8 +777,15 @@ mod terminal {
 
     impl Keys {
         /// Reads keys when standard input is a terminal; `None` otherwise.
-        pub fn start() -> Option<Keys> {
-            if !std::io::stdin().is_terminal() || crossterm::terminal::enable_raw_mode().is_err() {
+        pub fn start(robot: field::RobotId) -> Option<Keys> {
+            if !std::io::stdin().is_terminal() {
+                return None;
+            }
+            eprintln!(
+                "you drive {} {} with the arrow keys (q leaves)",
+                robot.team, robot.number
+            );
+            if crossterm::terminal::enable_raw_mode().is_err() {
                 return None;
             }
             let state = Arc::new(Mutex::new(None));

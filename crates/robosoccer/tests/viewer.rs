@@ -598,7 +598,14 @@ fn recordings_and_ssl_logs_replay_with_their_events() {
     assert!(status.success());
     assert!(std::fs::read(&again).unwrap() == text.as_bytes());
     for (file, source_goals) in [(&ours, true), (&ssl, false)] {
-        let (_viewer, addr) = serve(&["view", file.to_str().unwrap(), "--addr", "127.0.0.1:0"]);
+        let (_viewer, addr) = serve(&[
+            "view",
+            file.to_str().unwrap(),
+            "--addr",
+            "127.0.0.1:0",
+            "--speed",
+            "4",
+        ]);
         let stream = TcpStream::connect(addr).unwrap();
         stream
             .set_read_timeout(Some(Duration::from_secs(10)))
@@ -627,6 +634,7 @@ fn recordings_and_ssl_logs_replay_with_their_events() {
         };
         let frame: Value = serde_json::from_str(frame.as_str()).unwrap();
         assert_eq!(frame["type"], "frame");
+        assert_eq!(frame["speed"].as_f64(), Some(4.0));
         assert_eq!(
             frame["robots"].as_array().unwrap().len(),
             10,
@@ -653,6 +661,12 @@ fn recordings_and_ssl_logs_replay_with_their_events() {
             }
         }
     }
+    // A speed the page does not offer: refused.
+    let out = Command::new(env!("CARGO_BIN_EXE_robosoccer"))
+        .args(["view", ours.to_str().unwrap(), "--speed", "100"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
     // Not a recording: one clear line, exit 2.
     let bad = dir.path().join("bad.jsonl");
     std::fs::write(&bad, "{\"type\":\"scene\"}\nhello\n").unwrap();
