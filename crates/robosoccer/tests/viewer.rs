@@ -244,7 +244,11 @@ impl Cdp {
             "(() => {{ const r = document.querySelector({selector:?}).getBoundingClientRect(); \
              return [r.x + r.width / 2, r.y + r.height / 2]; }})()"
         ));
-        let (x, y) = (rect[0].as_f64().unwrap(), rect[1].as_f64().unwrap());
+        self.click_at(rect[0].as_f64().unwrap(), rect[1].as_f64().unwrap());
+    }
+
+    /// A real mouse click at page coordinates `(x, y)`.
+    fn click_at(&mut self, x: f64, y: f64) {
         for kind in ["mousePressed", "mouseReleased"] {
             self.call(
                 "Input.dispatchMouseEvent",
@@ -451,6 +455,39 @@ fn the_live_page_follows_the_match_draws_the_robots_where_they_are_and_pauses() 
         "ball at ({x:.0}, {y:.0})"
     );
 
+    // A click on a blue robot spells out what it thinks.
+    let keeper = robots
+        .iter()
+        .find(|r| r["team"] == "blue" && r["id"] == json!(0))
+        .unwrap();
+    let (x, y) = to_canvas(
+        &transform,
+        keeper["x"].as_f64().unwrap(),
+        keeper["y"].as_f64().unwrap(),
+    );
+    let origin = cdp.eval(
+        "(() => { const r = document.getElementById('field').getBoundingClientRect(); \
+         return [r.left, r.top]; })()",
+    );
+    let ratio = transform["ratio"].as_f64().unwrap();
+    cdp.click_at(
+        origin[0].as_f64().unwrap() + x / ratio,
+        origin[1].as_f64().unwrap() + y / ratio,
+    );
+    cdp.wait_for(
+        "!document.getElementById('robot-box').hidden",
+        Duration::from_secs(5),
+    );
+    assert_eq!(
+        cdp.eval("document.getElementById('robot-title').textContent"),
+        "blue 0"
+    );
+    let details = cdp.eval("document.getElementById('robot-details').textContent");
+    assert!(
+        details.as_str().unwrap().contains("goalkeeper"),
+        "{details}"
+    );
+
     // Step one frame: one frame period later, still paused.
     cdp.eval("robosoccerViewer.layers.roles = true; 0");
     cdp.click("#step");
@@ -536,6 +573,9 @@ fn a_replay_seeks_to_a_goal_and_shows_the_ball_in_the_goal() {
         ball["py"].as_f64().unwrap(),
     );
     assert!(near(seen, BALL), "the ball's pixel is {seen:?}");
+    let shot = Path::new(env!("CARGO_TARGET_TMPDIR")).join("viewer-goal.png");
+    cdp.screenshot(&shot);
+    eprintln!("screenshot: {}", shot.display());
     // The score in the page is the recording's at that moment.
     assert_ne!(
         cdp.eval("document.getElementById('score').textContent"),

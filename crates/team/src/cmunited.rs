@@ -676,6 +676,7 @@ impl Brain for CmunitedBrain {
             .collect();
         let (Some(ball), Some(plan)) = (world.ball, plan) else {
             // No ball: everyone to their place.
+            self.thought.mode = Some("no ball".into());
             let home = self.home(self.number).unwrap_or(pose.position);
             return self.drive(&me, &pose, home, None, &obstacles, true);
         };

@@ -59,7 +59,8 @@ pub struct Thought {
     /// The position (role) it plays, e.g. `left-forward`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub position: Option<String>,
-    /// `active`, `auxiliary`, `inactive`, `goalkeeper`, `restart` or `defending`.
+    /// `active`, `auxiliary`, `inactive`, `goalkeeper`, `restart`, `defending` or
+    /// `no ball` (the world model has lost the ball: everyone goes to their place).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mode: Option<String>,
     /// Where it is going.

@@ -32,6 +32,8 @@ const viewer = {
   framesReceived: 0,
   // Script errors, for whoever checks the page.
   errors: [],
+  // The robot clicked on, whose reasoning the side bar spells out.
+  selected: null,
 };
 window.robosoccerViewer = viewer;
 window.addEventListener("error", (e) => viewer.errors.push(String(e.message)));
@@ -139,6 +141,7 @@ function setFrame(frame) {
     $("timeline-time").textContent = `${clock(frame.t)} of ${clock(timeline.end)}`;
   }
   addEvents(frame.events || []);
+  showSelected();
   if (viewer.layers.camera && frame.camera != null) loadCamera(frame.camera);
   requestDraw();
 }
@@ -442,6 +445,63 @@ function drawDetections(detections) {
     ctx.moveTo(x + 4, y - 4);
     ctx.lineTo(x - 4, y + 4);
     ctx.stroke();
+  }
+}
+
+// --- the robot clicked on ---
+
+canvas.addEventListener("click", (e) => {
+  if (!viewer.frame || !viewer.transform) return;
+  const rect = canvas.getBoundingClientRect();
+  const ratio = viewer.transform.ratio;
+  const x = (e.clientX - rect.left) * ratio;
+  const y = (e.clientY - rect.top) * ratio;
+  let best = null;
+  for (const robot of viewer.frame.robots) {
+    const [rx, ry] = px(robot.x, robot.y);
+    const d = Math.hypot(rx - x, ry - y);
+    const reach = Math.max(robot.length, robot.width) * viewer.transform.scale;
+    if (d < reach && (!best || d < best.d)) best = { d, team: robot.team, id: robot.id };
+  }
+  viewer.selected = best ? { team: best.team, id: best.id } : null;
+  showSelected();
+});
+
+function showSelected() {
+  const box = $("robot-box");
+  const selected = viewer.selected;
+  const robot =
+    selected && viewer.frame && viewer.frame.robots.find((r) => r.team === selected.team && r.id === selected.id);
+  box.hidden = !robot;
+  if (!robot) return;
+  $("robot-title").textContent = `${robot.team} ${robot.id}${robot.driven ? " (you drive)" : ""}`;
+  const mm = (p) => `(${Math.round(p[0])}, ${Math.round(p[1])})`;
+  const rows = [["at", mm([robot.x, robot.y])]];
+  if (robot.heading != null) rows.push(["heading", `${Math.round((robot.heading * 180) / Math.PI)}°`]);
+  const thought = robot.thought;
+  if (thought) {
+    if (thought.position) rows.push(["position", thought.position]);
+    if (thought.mode) rows.push(["mode", thought.mode + (thought.unsticking ? ", unsticking" : "")]);
+    if (thought.target) rows.push(["target", mm(thought.target)]);
+    if (thought.intermediate) rows.push(["avoiding via", mm(thought.intermediate)]);
+    if (thought.kick) {
+      for (const option of thought.kick.options) {
+        const name = option.pass_to == null ? "shot" : `pass to ${option.pass_to}`;
+        const chosen = option.pass_to === thought.kick.chosen.pass_to ? " (chosen)" : "";
+        rows.push([name, `${option.value.toFixed(3)}${chosen}`]);
+      }
+    }
+  } else {
+    rows.push(["thinks", "(its brain does not say)"]);
+  }
+  const list = $("robot-details");
+  list.replaceChildren();
+  for (const [term, value] of rows) {
+    const dt = document.createElement("dt");
+    dt.textContent = term;
+    const dd = document.createElement("dd");
+    dd.textContent = value;
+    list.append(dt, dd);
   }
 }
 
