@@ -155,6 +155,10 @@ struct PlayArgs2 {
     /// The network interface (IPv4 address) for multicast.
     #[arg(long)]
     interface: Option<std::net::Ipv4Addr>,
+    /// Serve the web viewer at ADDR (127.0.0.1:8080 when no ADDR is given): the team's
+    /// own picture of the game, with what its robots think.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8080")]
+    view: Option<SocketAddr>,
     #[arg(long)]
     json: bool,
 }
@@ -1134,8 +1138,13 @@ fn run_play(args: PlayArgs2) -> ExitCode {
         duration: args.duration,
         vision_timeout: std::time::Duration::from_secs(5),
         interface: args.interface,
+        view: args.view,
     };
-    match robosoccer::ssl_play::play(&config) {
+    let announce = |addr| {
+        println!("viewer: http://{addr}/");
+        let _ = std::io::stdout().flush();
+    };
+    match robosoccer::ssl_play::play(&config, announce) {
         Ok(report) => {
             if args.json {
                 println!("{}", serde_json::to_string(&report).unwrap_or_default());

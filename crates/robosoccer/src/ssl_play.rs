@@ -38,6 +38,8 @@ pub struct PlayConfig {
     pub vision_timeout: Duration,
     /// The network interface for multicast (any when `None`).
     pub interface: Option<std::net::Ipv4Addr>,
+    /// Serve the web viewer here: the team's own picture of the game.
+    pub view: Option<SocketAddr>,
 }
 
 #[derive(Debug, Clone, Default, Serialize)]
@@ -98,8 +100,12 @@ fn keep_distance(
         .map(|c| skills::within_limits(c, &profile.robot))
 }
 
-/// Plays until the vision stops (or `duration` is reached).
-pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
+/// Plays until the vision stops (or `duration` is reached); `announce` hears where the
+/// viewer is served (`config.view`).
+pub fn play(
+    config: &PlayConfig,
+    mut announce: impl FnMut(SocketAddr),
+) -> std::io::Result<PlayReport> {
     let vision = ssl::net::receiver(config.vision, config.interface)?;
     let referee = match config.referee {
         Some(addr) => Some(ssl::net::receiver(addr, config.interface)?),
@@ -115,6 +121,15 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
         .collect();
     let mut tracker = Tracker::new(config.team, &profile, TrackerConfig::for_profile(&profile));
     let mut opening: Vec<DetectionFrame> = Vec::new();
+    let scene = |p: &field::Profile| crate::view::scene_of_team(p, config.team, built.name());
+    let viewer = match config.view {
+        Some(addr) => {
+            let v = viewer::Viewer::start(addr, &scene(&profile)).map_err(std::io::Error::other)?;
+            announce(v.addr());
+            Some(v)
+        }
+        None => None,
+    };
     let mut report = PlayReport {
         no_referee: true,
         ..PlayReport::default()
@@ -189,6 +204,9 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
                     tracker =
                         Tracker::new(config.team, &profile, TrackerConfig::for_profile(&profile));
                     opening.clear();
+                    if let Some(v) = &viewer {
+                        v.set_scene(&scene(&profile));
+                    }
                 }
             }
         }
@@ -276,6 +294,16 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
         };
         let _ = out.send_to(&bytes, config.commands);
         report.commands_sent += commands.len() as u64;
+        if let Some(v) = &viewer {
+            // Nothing to pause in someone else's simulator: controls are dropped.
+            let _ = v.take_controls();
+            let thoughts: Vec<_> = brains.iter().map(|b| b.thought()).collect();
+            v.publish(&crate::view::frame_of_model(
+                &model,
+                &built.frames(&profile),
+                &thoughts,
+            ));
+        }
         if config.duration.is_some_and(|d| t >= d) {
             break;
         }

@@ -122,6 +122,82 @@ fn thousandth(v: f64) -> f64 {
     (v * 1000.0).round() / 1000.0
 }
 
+/// The scene of a team playing over SSL (`robosoccer play --view`): the team's own
+/// picture of the game, so nothing to pause or seek.
+pub fn scene_of_team(profile: &field::Profile, team: TeamColor, team_name: &str) -> Scene {
+    let mut teams = ["opponents".to_string(), "opponents".to_string()];
+    teams[team.index()] = team_name.to_string();
+    Scene {
+        title: format!("{team_name} as {team} (SSL)"),
+        field: profile.field,
+        ball_radius: profile.ball.radius(),
+        teams,
+        duration: profile.rules.match_duration(),
+        source: "ssl".into(),
+        timeline: None,
+        driven: None,
+        camera_extent: None,
+    }
+}
+
+/// A team's world model as the page draws it: its robots (body frames `our_frames`,
+/// reasoning `thoughts`, in number order), the opponents and the ball as its tracker
+/// sees them, the ball's predicted path, the score as the referee gives it.
+pub fn frame_of_model(
+    model: &tracking::WorldModel,
+    our_frames: &[RobotFrame],
+    thoughts: &[Option<team::Thought>],
+) -> Frame {
+    let view = |r: &tracking::RobotEstimate, frame: RobotFrame, thought: Option<team::Thought>| {
+        RobotView {
+            team: r.id.team,
+            id: r.id.number,
+            x: tenth(r.position.x),
+            y: tenth(r.position.y),
+            heading: r.heading.map(thousandth),
+            length: frame.length(),
+            width: frame.width(),
+            thought: thought
+                .map(|t| t.map_points(|p| field::Vec2::new(tenth(p.x), tenth(p.y)), thousandth)),
+            driven: false,
+        }
+    };
+    let n = |r: &tracking::RobotEstimate| r.id.number as usize;
+    let mut robots: Vec<RobotView> = model
+        .ours
+        .iter()
+        .map(|r| {
+            let frame = our_frames.get(n(r)).copied().unwrap_or(RobotFrame::Base);
+            view(r, frame, thoughts.get(n(r)).cloned().flatten())
+        })
+        .collect();
+    robots.extend(
+        model
+            .opponents
+            .iter()
+            .map(|r| view(r, RobotFrame::Base, None)),
+    );
+    let s = model.situation;
+    let score = match model.team {
+        TeamColor::Blue => [s.our_goals, s.their_goals],
+        TeamColor::Yellow => [s.their_goals, s.our_goals],
+    };
+    Frame {
+        t: model.t,
+        score,
+        paused: false,
+        speed: 1.0,
+        robots,
+        ball: model
+            .ball
+            .map(|b| [tenth(b.position.x), tenth(b.position.y)]),
+        predicted: model.ball.map(predicted_path).unwrap_or_default(),
+        events: Vec::new(),
+        detections: None,
+        camera: None,
+    }
+}
+
 fn game_frame_number(game: &Match) -> u64 {
     (game.time() / game.profile().frame_period()).round() as u64
 }

@@ -944,3 +944,58 @@ fn the_golden_sample_log_replays() {
     let err = robosoccer::view::load_recording(Path::new("/nonexistent/x.log")).unwrap_err();
     assert!(err.to_string().contains("cannot read"), "{err}");
 }
+
+fn free_udp() -> String {
+    let socket = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    format!("127.0.0.1:{}", socket.local_addr().unwrap().port())
+}
+
+/// `robosoccer play --view`: a team playing over SSL (here against our SSL simulator)
+/// shows its own picture of the game, with its robots' reasoning.
+#[test]
+fn a_team_playing_over_ssl_shows_its_picture_of_the_game() {
+    let [vision, referee, commands] = [0; 3].map(|_| free_udp());
+    let (_team, addr) = serve(&[
+        "play",
+        "--team",
+        "blue",
+        "--team-name",
+        "cmunited",
+        "--vision",
+        &vision,
+        "--referee",
+        &referee,
+        "--commands",
+        &commands,
+        "--view",
+        "127.0.0.1:0",
+    ]);
+    let bin = env!("CARGO_BIN_EXE_robosoccer");
+    let mut sim = Command::new(bin)
+        .args(["sim", "--serve", "--duration", "20", "--speed", "4"])
+        .args(["--vision-to", &vision, "--referee-to", &referee])
+        .args(["--blue-control", &commands])
+        .args([
+            "--yellow-control",
+            &free_udp(),
+            "--simulator-control",
+            &free_udp(),
+        ])
+        .args(["--grsim", &free_udp()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let frame = frame_after(addr, &json!({"t": 0.0}), 2.0);
+    let _ = sim.kill();
+    let _ = sim.wait();
+    let robots = frame["robots"].as_array().unwrap();
+    let blue: Vec<_> = robots.iter().filter(|r| r["team"] == "blue").collect();
+    assert_eq!(blue.len(), 5, "{frame}");
+    assert!(
+        blue.iter().all(|r| r["thought"]["mode"].is_string()),
+        "every robot of ours says its mode: {frame}"
+    );
+    assert_eq!(robots.len() - blue.len(), 5, "the opponents as tracked");
+    assert!(frame["ball"].is_array());
+}

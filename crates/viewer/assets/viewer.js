@@ -106,6 +106,9 @@ function setScene(scene) {
       jumps.appendChild(button);
     }
   }
+  // A team playing over SSL shows its own picture of someone else's game: nothing to
+  // pause there.
+  $("controls").hidden = scene.source === "ssl";
   $("drive-box").hidden = !scene.driven;
   if (scene.driven) $("drive-title").textContent = `You drive ${scene.driven.team} ${scene.driven.number}`;
   $("camera-layer").hidden = !scene.camera_extent;
