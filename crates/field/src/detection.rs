@@ -19,6 +19,10 @@ pub struct RobotDetection {
     pub y: f64,
     /// Heading from the pink patch, where the robot carries one.
     pub orientation_rad: Option<f64>,
+    /// The robot's number, where the vision system can read it (SSL vision's patterns);
+    /// the paper's vision cannot, and our matches play without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<u8>,
 }
 
 /// One camera frame's detections, in field millimetres.
@@ -28,4 +32,15 @@ pub struct DetectionFrame {
     pub t: f64,
     pub balls: Vec<BallDetection>,
     pub robots: Vec<RobotDetection>,
+}
+
+impl DetectionFrame {
+    /// The same frame with no robot numbers: what a vision system that cannot read them
+    /// (the paper's) reports.
+    pub fn without_ids(mut self) -> DetectionFrame {
+        for r in &mut self.robots {
+            r.id = None;
+        }
+        self
+    }
 }

@@ -304,12 +304,15 @@ impl Match {
                         self.camera_frame = Some(image);
                         seen
                     }
+                    // The paper's vision reads no robot numbers: the trackers must tell
+                    // the robots apart themselves.
                     None => perception::detect(
                         &state,
                         &self.profile.field,
                         &self.config.noise,
                         &mut self.perception_rng,
-                    ),
+                    )
+                    .without_ids(),
                 };
                 let signs = TeamColor::BOTH.map(|c| self.referee.attack_sign(c));
                 let [blue, yellow] = &mut self.trackers;

@@ -84,7 +84,7 @@ pub fn geometry(profile: &field::Profile) -> proto::SslGeometryData {
 pub fn detection(frame: &DetectionFrame, frame_number: u32) -> proto::SslDetectionFrame {
     let robot = |r: &field::RobotDetection| proto::SslDetectionRobot {
         confidence: 1.0,
-        robot_id: None,
+        robot_id: r.id.map(u32::from),
         x: r.x as f32,
         y: r.y as f32,
         orientation: r.orientation_rad.map(|o| o as f32),
@@ -202,6 +202,7 @@ fn truth_frame(game: &Match) -> DetectionFrame {
                 x: r.pose.position.x,
                 y: r.pose.position.y,
                 orientation_rad: Some(r.pose.heading),
+                id: Some(r.id.number),
             })
             .collect(),
     }

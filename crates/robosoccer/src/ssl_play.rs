@@ -119,7 +119,12 @@ pub fn play(
     let mut brains: Vec<Box<dyn Brain>> = (0..profile.robots_per_team)
         .map(|n| built.brain(n as u8, &profile))
         .collect();
-    let mut tracker = Tracker::new(config.team, &profile, TrackerConfig::for_profile(&profile));
+    // SSL vision reads each robot's number: the tracker believes it.
+    let tracker_config = |p: &field::Profile| TrackerConfig {
+        use_ids: true,
+        ..TrackerConfig::for_profile(p)
+    };
+    let mut tracker = Tracker::new(config.team, &profile, tracker_config(&profile));
     let mut opening: Vec<DetectionFrame> = Vec::new();
     let scene = |p: &field::Profile| crate::view::scene_of_team(p, config.team, built.name());
     let viewer = match config.view {
@@ -201,8 +206,7 @@ pub fn play(
                     brains = (0..profile.robots_per_team)
                         .map(|n| built.brain(n as u8, &profile))
                         .collect();
-                    tracker =
-                        Tracker::new(config.team, &profile, TrackerConfig::for_profile(&profile));
+                    tracker = Tracker::new(config.team, &profile, tracker_config(&profile));
                     opening.clear();
                     if let Some(v) = &viewer {
                         v.set_scene(&scene(&profile));

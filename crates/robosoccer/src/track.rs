@@ -200,6 +200,7 @@ pub fn detection_frame_of(d: &ssl::proto::SslDetectionFrame, t: f64) -> Detectio
             x: r.x as f64,
             y: r.y as f64,
             orientation_rad: r.orientation.map(|o| o as f64),
+            id: r.robot_id.and_then(|i| u8::try_from(i).ok()),
         }
     };
     let mut robots: Vec<field::RobotDetection> = d
@@ -347,7 +348,25 @@ pub(crate) fn start_positions(
                 .unwrap_or(usize::MAX)
         };
         chosen.sort_by_key(|(p, _)| order(p));
-        for (number, (p, _)) in chosen.into_iter().enumerate() {
+        // Where the vision reads the robots' numbers (SSL vision), they are the ids.
+        let read = |p: &Vec2| {
+            frames
+                .iter()
+                .flat_map(|f| &f.robots)
+                .find(|d| d.team == team && (Vec2::new(d.x, d.y) - p).norm() < 30.0)
+                .and_then(|d| d.id)
+        };
+        let mut read_ids: Vec<Option<u8>> = chosen.iter().map(|(p, _)| read(p)).collect();
+        let distinct = read_ids
+            .iter()
+            .flatten()
+            .collect::<std::collections::BTreeSet<_>>()
+            .len();
+        if distinct != read_ids.len() {
+            read_ids = vec![None; chosen.len()];
+        }
+        for (number, ((p, _), id)) in chosen.into_iter().zip(read_ids).enumerate() {
+            let number = id.map_or(number, usize::from);
             let heading = frames
                 .iter()
                 .flat_map(|f| &f.robots)

@@ -673,7 +673,10 @@ fn ssl_recording<R: std::io::Read>(
     crate::track::track_frames(
         frames_in,
         &profile,
-        tracking::TrackerConfig::for_profile(&profile),
+        tracking::TrackerConfig {
+            use_ids: true,
+            ..tracking::TrackerConfig::for_profile(&profile)
+        },
         0.0,
         profile.robots_per_team,
         |f| tracked.push(f.clone()),

@@ -986,7 +986,7 @@ fn a_team_playing_over_ssl_shows_its_picture_of_the_game() {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    let frame = frame_after(addr, &json!({"t": 0.0}), 2.0);
+    let frame = frame_after(addr, &json!({"t": 0.0}), 4.0);
     let _ = sim.kill();
     let _ = sim.wait();
     let robots = frame["robots"].as_array().unwrap();
@@ -997,5 +997,14 @@ fn a_team_playing_over_ssl_shows_its_picture_of_the_game() {
         "every robot of ours says its mode: {frame}"
     );
     assert_eq!(robots.len() - blue.len(), 5, "the opponents as tracked");
-    assert!(frame["ball"].is_array());
+    // The robots it commands are the ones it sees (SSL vision's robot numbers): its
+    // goalkeeper, robot 0, has gone to its goal line. The sim's kick-off spots are not
+    // cmunited's, so robot 0 starts in the field.
+    let keeper = blue.iter().find(|r| r["id"] == json!(0)).unwrap();
+    assert_eq!(keeper["thought"]["position"], "goalkeeper");
+    let x = keeper["x"].as_f64().unwrap();
+    assert!(
+        x < -1150.0,
+        "the goalkeeper stands at x = {x:.0} mm: {keeper}"
+    );
 }

@@ -71,6 +71,9 @@ pub fn detect<R: Rng>(
             orientation_rad: Some(field::normalize_angle(
                 robot.pose.heading + heading.sample(rng),
             )),
+            // What an SSL vision system would read off the pattern; a match's trackers
+            // do not get it (the paper's vision has no ids).
+            id: Some(robot.id.number),
         });
     }
     let count = if noise.spurious_per_frame > 0.0 {
@@ -101,6 +104,7 @@ pub fn detect<R: Rng>(
                 x,
                 y,
                 orientation_rad,
+                id: None,
             }),
         }
     }

@@ -96,6 +96,10 @@ pub struct TrackerConfig {
     /// Weight of the newest finite difference in the velocity estimates of
     /// [`Association::Greedy`] robots (0..1).
     pub velocity_smoothing: f64,
+    /// Believe the robot numbers a vision system reads (SSL vision): a detection that
+    /// carries one is matched to that robot only, wherever it is. Off for the paper's
+    /// vision, which reads none (and in our matches, which play without them).
+    pub use_ids: bool,
 }
 
 impl Default for TrackerConfig {
@@ -113,6 +117,7 @@ impl Default for TrackerConfig {
             robot_confirm_tolerance: 20.0,
             ball: BallTrackerConfig::default(),
             velocity_smoothing: 0.5,
+            use_ids: false,
         }
     }
 }
@@ -243,9 +248,13 @@ impl Tracker {
         } = &mut scratch;
         points.clear();
         headings.clear();
+        let mut ids: Vec<Option<u8>> = Vec::new();
         for d in frame.robots.iter().filter(|d| d.team == team) {
             points.push(Vec2::new(d.x, d.y));
             headings.push(d.orientation_rad);
+            if self.config.use_ids {
+                ids.push(d.id);
+            }
         }
         let config = self.config;
         let period = self.frame_period;
@@ -290,6 +299,11 @@ impl Tracker {
             .collect();
         let cost = |k: usize, j: usize| {
             let to_anchor = points[j] - anchors[k];
+            if let Some(id) = ids.get(j).copied().flatten() {
+                // A number read off the robot: only that robot, and wherever it went.
+                let robot = self.robots[tracks[k]].id.number;
+                return (id == robot).then(|| to_anchor.norm());
+            }
             // Cheap rejection first: farther than the gate from the whole stretch.
             let reach = bounds[k] + steps[k].norm();
             if to_anchor.norm_squared() > reach * reach {
@@ -308,9 +322,21 @@ impl Tracker {
         };
         for (k, &i) in tracks.iter().enumerate() {
             let Some(j) = matches[k] else { continue };
+            // A robot whose number was read farther away than it could have driven was
+            // put there (a referee's placement): it starts again from rest, there.
+            let placed = ids.get(j).copied().flatten().is_some()
+                && (points[j] - anchors[k]).norm()
+                    > config.max_displacement * unseen_frames(&self.robots[i]);
             let track = &mut self.robots[i];
             let dt = t - track.last_seen;
+            if placed {
+                track.filter = RobotFilter::moving(points[j], Vec2::zeros(), t, &noise);
+                track.held_back = None;
+                track.position = points[j];
+                track.velocity = Vec2::zeros();
+            }
             match config.association {
+                _ if placed => {}
                 Association::Greedy => {
                     if dt > 0.0 {
                         let measured = (points[j] - track.position) / dt;

@@ -141,3 +141,55 @@ fn identities_survive_misses_and_spurious_detections() {
         );
     }
 }
+
+/// SSL vision reads each robot's number: with `use_ids`, a robot that was swapped with
+/// another (a teleport, a referee's placement) is found where its number says, while the
+/// paper's anonymous association keeps the identities of where the robots were.
+#[test]
+fn robot_numbers_read_by_the_vision_are_believed_when_asked_for() {
+    let profile = FieldProfile::Robocup97.profile();
+    let a = Vec2::new(-500.0, 0.0);
+    let b = Vec2::new(-480.0, 150.0);
+    let start = [
+        (RobotId::new(TeamColor::Blue, 0), Pose::new(a.x, a.y, 0.0)),
+        (RobotId::new(TeamColor::Blue, 1), Pose::new(b.x, b.y, 0.0)),
+    ];
+    // The two robots have changed places.
+    let swapped = |t: f64| field::DetectionFrame {
+        t,
+        balls: Vec::new(),
+        robots: [(b, 0u8), (a, 1u8)]
+            .into_iter()
+            .map(|(p, id)| field::RobotDetection {
+                team: TeamColor::Blue,
+                x: p.x,
+                y: p.y,
+                orientation_rad: Some(0.0),
+                id: Some(id),
+            })
+            .collect(),
+    };
+    let run = |use_ids: bool| {
+        let config = TrackerConfig {
+            use_ids,
+            ..TrackerConfig::for_profile(&profile)
+        };
+        let mut tracker = Tracker::new(TeamColor::Blue, &profile, config);
+        tracker.reset(0.0, &start, None);
+        let mut model = None;
+        for k in 1..=3 {
+            model = Some(tracker.update(&swapped(k as f64 / 30.0), 1.0));
+        }
+        let model = model.unwrap_or_else(|| panic!("no frames"));
+        model
+            .robot(0)
+            .map(|r| r.position)
+            .unwrap_or(Vec2::new(f64::NAN, f64::NAN))
+    };
+    assert!(
+        (run(true) - b).norm() < 1.0,
+        "with ids robot 0 is at {:?}",
+        run(true)
+    );
+    assert!((run(false) - a).norm() < 1.0, "without, {:?}", run(false));
+}

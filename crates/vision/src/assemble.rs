@@ -57,6 +57,8 @@ impl Sightings {
                     x: r.field_mm[0],
                     y: r.field_mm[1],
                     orientation_rad: r.orientation_rad,
+                    // One team circle and one patch: no robot's number to read.
+                    id: None,
                 })
                 .collect(),
         }
