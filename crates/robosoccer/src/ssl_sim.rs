@@ -320,10 +320,12 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
         let frame = match &mut camera {
             Some((renderer, vision)) => {
                 let (image, _, _) = renderer.render(&state);
-                vision
+                let mut frame = vision
                     .process(&image)
                     .map(|seen| seen.detection_frame(state.t))
-                    .unwrap_or_default()
+                    .unwrap_or_default();
+                read_robot_numbers(&mut frame, &state);
+                frame
             }
             None => perception::detect(&state, &profile.field, &config.noise, &mut rng),
         };
@@ -358,4 +360,21 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
     ];
     let _: &UdpSocket = &control[0];
     Ok(report)
+}
+
+/// SSL vision reads each robot's number off its pattern; our colour vision (the paper's)
+/// cannot, so the simulator lends it the number of the robot of that team within 60 mm of
+/// each detection, as an SSL vision system would report it.
+fn read_robot_numbers(frame: &mut field::DetectionFrame, state: &field::WorldState) {
+    for d in &mut frame.robots {
+        let at = field::Vec2::new(d.x, d.y);
+        d.id = state
+            .robots
+            .iter()
+            .filter(|r| r.id.team == d.team)
+            .map(|r| (r.id.number, (r.pose.position - at).norm()))
+            .filter(|(_, distance)| *distance < 60.0)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(number, _)| number);
+    }
 }

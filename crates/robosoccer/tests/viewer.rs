@@ -954,6 +954,13 @@ fn free_udp() -> String {
 /// shows its own picture of the game, with its robots' reasoning.
 #[test]
 fn a_team_playing_over_ssl_shows_its_picture_of_the_game() {
+    // The simulator's noisy detections, then its camera through our colour vision.
+    for served_vision in ["detections", "camera"] {
+        team_over_ssl(served_vision);
+    }
+}
+
+fn team_over_ssl(served_vision: &str) {
     let [vision, referee, commands] = [0; 3].map(|_| free_udp());
     let (_team, addr) = serve(&[
         "play",
@@ -981,7 +988,7 @@ fn a_team_playing_over_ssl_shows_its_picture_of_the_game() {
             "--simulator-control",
             &free_udp(),
         ])
-        .args(["--grsim", &free_udp()])
+        .args(["--grsim", &free_udp(), "--vision", served_vision])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
