@@ -38,11 +38,24 @@ fn spawn_play(team: &str, name: &str, vision: &str, referee: &str, commands: &st
 
 #[test]
 fn two_ssl_clients_play_a_minute_through_our_ssl_simulator() {
+    // A free port found by binding and letting go can be taken by another test's
+    // ephemeral socket before the simulator binds it: then the minute is played again on
+    // other ports.
+    for attempt in 1..=3 {
+        match a_minute_of_ssl_play() {
+            Ok(()) => return,
+            Err(reason) if attempt < 3 => eprintln!("attempt {attempt}: {reason}"),
+            Err(reason) => panic!("{reason}"),
+        }
+    }
+}
+
+fn a_minute_of_ssl_play() -> Result<(), String> {
     let bin = env!("CARGO_BIN_EXE_robosoccer");
     let [vb, vy, rb, ry, cb, cy] = [0; 6].map(|_| format!("127.0.0.1:{}", free_port()));
     // The clients listen first, then the simulator plays 60 s at six times real time.
-    let blue = spawn_play("blue", "cmunited", &vb, &rb, &cb);
-    let yellow = spawn_play("yellow", "chaser", &vy, &ry, &cy);
+    let mut blue = spawn_play("blue", "cmunited", &vb, &rb, &cb);
+    let mut yellow = spawn_play("yellow", "chaser", &vy, &ry, &cy);
     std::thread::sleep(std::time::Duration::from_millis(300));
     let serve = Command::new(bin)
         .args([
@@ -68,11 +81,15 @@ fn two_ssl_clients_play_a_minute_through_our_ssl_simulator() {
         ])
         .output()
         .unwrap();
-    assert!(
-        serve.status.success(),
-        "{}",
-        String::from_utf8_lossy(&serve.stderr)
-    );
+    let stderr = String::from_utf8_lossy(&serve.stderr);
+    if !serve.status.success() && stderr.contains("Address already in use") {
+        for client in [&mut blue, &mut yellow] {
+            let _ = client.kill();
+            let _ = client.wait();
+        }
+        return Err(stderr.to_string());
+    }
+    assert!(serve.status.success(), "{stderr}");
     let served: Value = serde_json::from_slice(&serve.stdout).unwrap();
     assert_eq!(served["frames"], 1800);
     assert_eq!(served["bad_datagrams"], 0);
@@ -100,6 +117,7 @@ fn two_ssl_clients_play_a_minute_through_our_ssl_simulator() {
         assert_eq!(report["bad_packets"], 0);
         assert_eq!(report["field"], "robocup97");
     }
+    Ok(())
 }
 
 #[test]
