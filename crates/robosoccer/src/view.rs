@@ -381,7 +381,7 @@ impl Joystick {
 }
 
 /// How a live session runs.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct LiveOptions {
     /// Serve the page here.
     pub view: Option<SocketAddr>,
@@ -391,6 +391,17 @@ pub struct LiveOptions {
     pub terminal_keys: bool,
     /// The starting speed, match seconds per wall second.
     pub speed: f64,
+}
+
+impl Default for LiveOptions {
+    fn default() -> Self {
+        LiveOptions {
+            view: None,
+            drive: None,
+            terminal_keys: false,
+            speed: 1.0,
+        }
+    }
 }
 
 /// Plays `game` in real time (at the page's speed), serving the viewer, calling

@@ -241,8 +241,7 @@ async fn latest_frame(State(shared): State<Arc<Shared>>) -> Response {
     if text.is_empty() {
         return (StatusCode::SERVICE_UNAVAILABLE, "no frame yet").into_response();
     }
-    // The frame message without its type tag is the frame itself, but clients may as
-    // well read the tagged message.
+    // The frame message as the websocket sends it (tagged `"type": "frame"`).
     (
         [(header::CONTENT_TYPE, "application/json")],
         text.to_string(),
