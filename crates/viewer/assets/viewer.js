@@ -359,7 +359,10 @@ function drawRobot(robot) {
     const label = [thought.position, thought.mode].filter(Boolean).join(" · ");
     ctx.fillStyle = "#e0e0e0";
     ctx.textBaseline = "bottom";
-    ctx.fillText(label + (thought.unsticking ? " (unsticking)" : ""), x - r, y - r - 4);
+    const text = label + (thought.unsticking ? " (unsticking)" : "");
+    // Kept inside the canvas, for robots at the edges.
+    const left = Math.max(2, Math.min(x - r, canvas.width - ctx.measureText(text).width - 2));
+    ctx.fillText(text, left, y - r - 4);
   }
   return [x, y];
 }
