@@ -268,6 +268,37 @@ impl Cdp {
     }
 }
 
+/// Plays seed 3 of cmunited against idle for `duration` seconds, recorded to `path` (and
+/// as an SSL log to `ssl_log`).
+fn record(duration: &str, path: &Path, ssl_log: Option<&Path>) {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_robosoccer"));
+    command
+        .args([
+            "match", "--home", "cmunited", "--away", "idle", "--seed", "3",
+        ])
+        .args(["--duration", duration, "--record"])
+        .arg(path)
+        .stdout(Stdio::null());
+    if let Some(log) = ssl_log {
+        command.arg("--log").arg(log);
+    }
+    assert!(command.status().unwrap().success());
+}
+
+/// A websocket client of the viewer at `addr`, and the scene it was sent first.
+fn watch(addr: SocketAddr) -> (WebSocket<TcpStream>, Value) {
+    let stream = TcpStream::connect(addr).unwrap();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(10)))
+        .unwrap();
+    let (mut socket, _) = tungstenite::client(format!("ws://{addr}/ws"), stream).unwrap();
+    let Message::Text(scene) = socket.read().unwrap() else {
+        panic!("no scene")
+    };
+    let scene = serde_json::from_str(scene.as_str()).unwrap();
+    (socket, scene)
+}
+
 /// The server's newest frame, over plain HTTP (waiting for the first one).
 fn server_frame(addr: SocketAddr) -> Value {
     let deadline = Instant::now() + Duration::from_secs(10);
@@ -518,16 +549,7 @@ fn a_replay_seeks_to_a_goal_and_shows_the_ball_in_the_goal() {
     };
     let dir = tempdir::Dir::new("replay");
     let log = dir.path().join("match.jsonl");
-    let status = Command::new(env!("CARGO_BIN_EXE_robosoccer"))
-        .args([
-            "match", "--home", "cmunited", "--away", "idle", "--seed", "3",
-        ])
-        .args(["--duration", "60", "--record"])
-        .arg(&log)
-        .stdout(Stdio::null())
-        .status()
-        .unwrap();
-    assert!(status.success());
+    record("60", &log, None);
     let (viewer, addr) = serve(&["view", log.to_str().unwrap(), "--addr", "127.0.0.1:0"]);
     cdp.open(&format!("http://{addr}/"));
     cdp.wait_for(
@@ -609,33 +631,13 @@ fn recordings_and_ssl_logs_replay_with_their_events() {
     let dir = tempdir::Dir::new("recordings");
     let ours = dir.path().join("match.jsonl");
     let ssl = dir.path().join("match.log");
-    let status = Command::new(env!("CARGO_BIN_EXE_robosoccer"))
-        .args([
-            "match", "--home", "cmunited", "--away", "idle", "--seed", "3",
-        ])
-        .args(["--duration", "40", "--record"])
-        .arg(&ours)
-        .arg("--log")
-        .arg(&ssl)
-        .stdout(Stdio::null())
-        .status()
-        .unwrap();
-    assert!(status.success());
+    record("40", &ours, Some(&ssl));
     // One scene line and a line per frame (30 Hz).
     let text = std::fs::read_to_string(&ours).unwrap();
     assert_eq!(text.lines().count(), 1 + 40 * 30);
     // The same seed records the same match, byte for byte.
     let again = dir.path().join("again.jsonl");
-    let status = Command::new(env!("CARGO_BIN_EXE_robosoccer"))
-        .args([
-            "match", "--home", "cmunited", "--away", "idle", "--seed", "3",
-        ])
-        .args(["--duration", "40", "--record"])
-        .arg(&again)
-        .stdout(Stdio::null())
-        .status()
-        .unwrap();
-    assert!(status.success());
+    record("40", &again, None);
     assert!(std::fs::read(&again).unwrap() == text.as_bytes());
     for (file, source_goals) in [(&ours, true), (&ssl, false)] {
         let (_viewer, addr) = serve(&[
@@ -646,15 +648,7 @@ fn recordings_and_ssl_logs_replay_with_their_events() {
             "--speed",
             "4",
         ]);
-        let stream = TcpStream::connect(addr).unwrap();
-        stream
-            .set_read_timeout(Some(Duration::from_secs(10)))
-            .unwrap();
-        let (mut socket, _) = tungstenite::client(format!("ws://{addr}/ws"), stream).unwrap();
-        let Message::Text(scene) = socket.read().unwrap() else {
-            panic!("no scene")
-        };
-        let scene: Value = serde_json::from_str(scene.as_str()).unwrap();
+        let (mut socket, scene) = watch(addr);
         assert_eq!(scene["source"], "replay");
         assert_eq!(
             scene["teams"],
@@ -772,15 +766,7 @@ fn the_joystick_in_the_page_drives_one_home_robot_and_the_rest_play_on() {
         "--drive",
         "3",
     ]);
-    let stream = TcpStream::connect(addr).unwrap();
-    stream
-        .set_read_timeout(Some(Duration::from_secs(10)))
-        .unwrap();
-    let (mut socket, _) = tungstenite::client(format!("ws://{addr}/ws"), stream).unwrap();
-    let Message::Text(scene) = socket.read().unwrap() else {
-        panic!("no scene")
-    };
-    let scene: Value = serde_json::from_str(scene.as_str()).unwrap();
+    let (mut socket, scene) = watch(addr);
     assert_eq!(scene["driven"], json!({"team": "blue", "number": 3}));
     // Nobody at the keys: robot 3 stands while its teammates play.
     let start = server_frame(addr);
