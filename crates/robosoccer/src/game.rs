@@ -390,6 +390,11 @@ impl Match {
         self.events.extend(events);
     }
 
+    /// Camera frames played so far.
+    pub fn frames_played(&self) -> u64 {
+        self.frame
+    }
+
     /// The state the referee judged in the last frame: where a goal was scored, before
     /// the kick-off reset that followed it.
     pub fn judged_state(&self) -> &WorldState {

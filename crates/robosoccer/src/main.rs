@@ -982,11 +982,7 @@ fn play_match(args: MatchArgs) -> ExitCode {
             terminal_keys: true,
             speed: args.speed,
         };
-        let announce = |addr| {
-            println!("viewer: http://{addr}/");
-            let _ = std::io::stdout().flush();
-        };
-        match view::live(game, &options, &mut after_frame, announce) {
+        match view::live(game, &options, &mut after_frame, |addr| announce(addr, "")) {
             Ok((report, viewer)) => {
                 lingering = viewer;
                 report
@@ -1038,6 +1034,12 @@ fn play_match(args: MatchArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+/// Says where the viewer is, at once (scripts and tests wait for the line).
+fn announce(addr: SocketAddr, more: &str) {
+    println!("viewer: http://{addr}/{more}");
+    let _ = std::io::stdout().flush();
+}
+
 fn run_view(args: ViewArgs) -> ExitCode {
     let recording = match view::load_recording(&args.file) {
         Ok(recording) => recording,
@@ -1047,11 +1049,8 @@ fn run_view(args: ViewArgs) -> ExitCode {
         }
     };
     let frames = recording.frames.len();
-    let announce = |addr| {
-        println!("viewer: http://{addr}/ ({frames} frames)");
-        let _ = std::io::stdout().flush();
-    };
-    match view::replay(&recording, args.addr, args.speed, announce, || false) {
+    let announced = |addr| announce(addr, &format!(" ({frames} frames)"));
+    match view::replay(&recording, args.addr, args.speed, announced, || false) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
@@ -1140,11 +1139,7 @@ fn run_play(args: PlayArgs2) -> ExitCode {
         interface: args.interface,
         view: args.view,
     };
-    let announce = |addr| {
-        println!("viewer: http://{addr}/");
-        let _ = std::io::stdout().flush();
-    };
-    match robosoccer::ssl_play::play(&config, announce) {
+    match robosoccer::ssl_play::play(&config, |addr| announce(addr, "")) {
         Ok(report) => {
             if args.json {
                 println!("{}", serde_json::to_string(&report).unwrap_or_default());

@@ -80,6 +80,14 @@ pub fn geometry(profile: &field::Profile) -> proto::SslGeometryData {
     }
 }
 
+/// The field profile whose size an SSL geometry gives, if any.
+pub fn profile_of(geometry: &proto::SslGeometryData) -> Option<field::FieldProfile> {
+    let length = geometry.field.field_length as f64;
+    field::FieldProfile::ALL
+        .into_iter()
+        .find(|p| (p.profile().field.length - length).abs() < 1.0)
+}
+
 /// One frame of detections as an SSL detection frame of camera 0.
 pub fn detection(frame: &DetectionFrame, frame_number: u32) -> proto::SslDetectionFrame {
     let robot = |r: &field::RobotDetection| proto::SslDetectionRobot {

@@ -55,14 +55,6 @@ pub struct PlayReport {
     pub no_referee: bool,
 }
 
-/// The field profile whose size the geometry gives, if any.
-fn profile_of(geometry: &proto::SslGeometryData) -> Option<FieldProfile> {
-    let length = geometry.field.field_length as f64;
-    FieldProfile::ALL
-        .into_iter()
-        .find(|p| (p.profile().field.length - length).abs() < 1.0)
-}
-
 /// (v mm/s, omega rad/s) of a command.
 fn velocity(command: RobotCommand, wheel_base: f64) -> (f64, f64) {
     match command {
@@ -119,6 +111,7 @@ pub fn play(
     let mut brains: Vec<Box<dyn Brain>> = (0..profile.robots_per_team)
         .map(|n| built.brain(n as u8, &profile))
         .collect();
+    let mut frames = built.frames(&profile);
     // SSL vision reads each robot's number: the tracker believes it.
     let tracker_config = |p: &field::Profile| TrackerConfig {
         use_ids: true,
@@ -199,13 +192,14 @@ pub fn play(
             continue;
         };
         if let Some(g) = &packet.geometry {
-            if let Some(p) = profile_of(g) {
+            if let Some(p) = crate::ssl_log::profile_of(g) {
                 if p != field {
                     field = p;
                     profile = field.profile();
                     brains = (0..profile.robots_per_team)
                         .map(|n| built.brain(n as u8, &profile))
                         .collect();
+                    frames = built.frames(&profile);
                     tracker = Tracker::new(config.team, &profile, tracker_config(&profile));
                     opening.clear();
                     if let Some(v) = &viewer {
@@ -302,11 +296,7 @@ pub fn play(
             // Nothing to pause in someone else's simulator: controls are dropped.
             let _ = v.take_controls();
             let thoughts: Vec<_> = brains.iter().map(|b| b.thought()).collect();
-            v.publish(&crate::view::frame_of_model(
-                &model,
-                &built.frames(&profile),
-                &thoughts,
-            ));
+            v.publish(&crate::view::frame_of_model(&model, &frames, &thoughts));
         }
         if config.duration.is_some_and(|d| t >= d) {
             break;

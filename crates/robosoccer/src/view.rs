@@ -74,18 +74,14 @@ pub fn frame_of(game: &Match, paused: bool, speed: f64, driven: Option<RobotId>)
         .robots
         .iter()
         .map(|r| RobotView {
-            team: r.id.team,
-            id: r.id.number,
-            x: tenth(r.pose.position.x),
-            y: tenth(r.pose.position.y),
-            heading: Some(thousandth(r.pose.heading)),
-            length: r.frame.length(),
-            width: r.frame.width(),
-            thought: thoughts
-                .get(&r.id)
-                .cloned()
-                .map(|t| t.map_points(|p| field::Vec2::new(tenth(p.x), tenth(p.y)), thousandth)),
             driven: driven == Some(r.id),
+            ..robot_view(
+                r.id,
+                r.pose.position,
+                Some(r.pose.heading),
+                r.frame,
+                thoughts.get(&r.id).cloned(),
+            )
         })
         .collect();
     let predicted = game
@@ -108,7 +104,29 @@ pub fn frame_of(game: &Match, paused: bool, speed: f64, driven: Option<RobotId>)
         predicted,
         events: recent.iter().map(event_view).collect(),
         detections: game.last_detections().map(detections_of),
-        camera: game.camera_frame().map(|_| game_frame_number(game)),
+        camera: game.camera_frame().map(|_| game.frames_played()),
+    }
+}
+
+/// One robot as the page draws it, rounded for the wire.
+fn robot_view(
+    id: RobotId,
+    position: field::Vec2,
+    heading: Option<f64>,
+    frame: RobotFrame,
+    thought: Option<team::Thought>,
+) -> RobotView {
+    RobotView {
+        team: id.team,
+        id: id.number,
+        x: tenth(position.x),
+        y: tenth(position.y),
+        heading: heading.map(thousandth),
+        length: frame.length(),
+        width: frame.width(),
+        thought: thought
+            .map(|t| t.map_points(|p| field::Vec2::new(tenth(p.x), tenth(p.y)), thousandth)),
+        driven: false,
     }
 }
 
@@ -148,19 +166,8 @@ pub fn frame_of_model(
     our_frames: &[RobotFrame],
     thoughts: &[Option<team::Thought>],
 ) -> Frame {
-    let view = |r: &tracking::RobotEstimate, frame: RobotFrame, thought: Option<team::Thought>| {
-        RobotView {
-            team: r.id.team,
-            id: r.id.number,
-            x: tenth(r.position.x),
-            y: tenth(r.position.y),
-            heading: r.heading.map(thousandth),
-            length: frame.length(),
-            width: frame.width(),
-            thought: thought
-                .map(|t| t.map_points(|p| field::Vec2::new(tenth(p.x), tenth(p.y)), thousandth)),
-            driven: false,
-        }
+    let view = |r: &tracking::RobotEstimate, frame: RobotFrame, thought| {
+        robot_view(r.id, r.position, r.heading, frame, thought)
     };
     let n = |r: &tracking::RobotEstimate| r.id.number as usize;
     let mut robots: Vec<RobotView> = model
@@ -196,10 +203,6 @@ pub fn frame_of_model(
         detections: None,
         camera: None,
     }
-}
-
-fn game_frame_number(game: &Match) -> u64 {
-    (game.time() / game.profile().frame_period()).round() as u64
 }
 
 fn predicted_path(ball: tracking::BallEstimate) -> Vec<[f64; 2]> {
@@ -607,8 +610,7 @@ fn ssl_recording<R: std::io::Read>(
         path: name.to_string(),
         reason,
     };
-    let mut geometry: Option<field::Field> = None;
-    let mut ball_radius = None;
+    let mut geometry: Option<ssl::proto::SslGeometryData> = None;
     let mut teams = ["blue".to_string(), "yellow".to_string()];
     // (time, blue, yellow) whenever the score changes, and the first detection's time.
     let mut scores: Vec<(f64, [u32; 2])> = Vec::new();
@@ -624,22 +626,8 @@ fn ssl_recording<R: std::io::Read>(
                 let Ok(packet) = ssl::proto::SslWrapperPacket::decode(&record.payload[..]) else {
                     continue;
                 };
-                if let Some(g) = packet.geometry {
-                    let f = g.field;
-                    geometry = Some(field::Field {
-                        length: f.field_length as f64,
-                        width: f.field_width as f64,
-                        goal_width: f.goal_width as f64,
-                        goal_depth: f.goal_depth as f64,
-                        boundary: field::Boundary::RunOff {
-                            margin: f.boundary_width as f64,
-                        },
-                        center_circle_radius: f.center_circle_radius.unwrap_or(500) as f64,
-                        line_width: f.line_thickness.unwrap_or(10) as f64,
-                        goal_area_depth: f.penalty_area_depth.unwrap_or(0) as f64,
-                        goal_area_width: f.penalty_area_width.unwrap_or(0) as f64,
-                    });
-                    ball_radius = f.ball_radius.map(f64::from);
+                if packet.geometry.is_some() {
+                    geometry = packet.geometry;
                 }
                 if let Some(d) = packet.detection {
                     camera_ids.insert(d.camera_id);
@@ -659,15 +647,19 @@ fn ssl_recording<R: std::io::Read>(
             _ => {}
         }
     }
-    let field_profile = geometry
-        .and_then(|g| {
-            FieldProfile::ALL
-                .into_iter()
-                .find(|p| (p.profile().field.length - g.length).abs() < 1.0)
-        })
-        .unwrap_or(FieldProfile::Robocup97);
-    let profile = field_profile.profile();
-    let field = geometry.unwrap_or(profile.field);
+    let profile = geometry
+        .as_ref()
+        .and_then(crate::ssl_log::profile_of)
+        .unwrap_or(FieldProfile::Robocup97)
+        .profile();
+    // The field drawn is the one the log describes, whatever profile tracks it.
+    let field = geometry
+        .as_ref()
+        .map_or(profile.field, |g| field_of(&g.field));
+    let ball_radius = geometry
+        .as_ref()
+        .and_then(|g| g.field.ball_radius)
+        .map(f64::from);
     // ssl-vision sends a frame per camera: the tracker gets one frame of the whole field
     // per cycle of the cameras.
     let mut merger = ssl::merge::CameraMerger::new(camera_ids.len());
@@ -724,16 +716,10 @@ fn ssl_recording<R: std::io::Read>(
                 robots: f
                     .robots
                     .iter()
-                    .map(|r| RobotView {
-                        team: r.team,
-                        id: r.id,
-                        x: r.x,
-                        y: r.y,
-                        heading: r.orientation_rad,
-                        length: base.length(),
-                        width: base.width(),
-                        thought: None,
-                        driven: false,
+                    .map(|r| {
+                        let id = RobotId::new(r.team, r.id);
+                        let at = field::Vec2::new(r.x, r.y);
+                        robot_view(id, at, r.orientation_rad, base, None)
                     })
                     .collect(),
                 ball: f.ball.as_ref().map(|b| [b.x, b.y]),
@@ -771,6 +757,23 @@ fn ssl_recording<R: std::io::Read>(
         },
         frames,
     })
+}
+
+/// The field an SSL geometry describes.
+fn field_of(f: &ssl::proto::SslGeometryFieldSize) -> field::Field {
+    field::Field {
+        length: f.field_length as f64,
+        width: f.field_width as f64,
+        goal_width: f.goal_width as f64,
+        goal_depth: f.goal_depth as f64,
+        boundary: field::Boundary::RunOff {
+            margin: f.boundary_width as f64,
+        },
+        center_circle_radius: f.center_circle_radius.unwrap_or(500) as f64,
+        line_width: f.line_thickness.unwrap_or(10) as f64,
+        goal_area_depth: f.penalty_area_depth.unwrap_or(0) as f64,
+        goal_area_width: f.penalty_area_width.unwrap_or(0) as f64,
+    }
 }
 
 /// Serves `recording` until `stop` says so: plays it from `speed` on at the page's speed,

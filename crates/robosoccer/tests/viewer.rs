@@ -299,26 +299,39 @@ fn watch(addr: SocketAddr) -> (WebSocket<TcpStream>, Value) {
     (socket, scene)
 }
 
+/// GET `path` from the viewer: whether it answered 200, and the body.
+fn http_get(addr: SocketAddr, path: &str) -> (bool, Vec<u8>) {
+    let mut stream = TcpStream::connect(addr).unwrap();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(10)))
+        .unwrap();
+    write!(
+        stream,
+        "GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
+    let mut response = Vec::new();
+    stream.read_to_end(&mut response).unwrap();
+    let split = response
+        .windows(4)
+        .position(|w| w == b"\r\n\r\n")
+        .map_or(response.len(), |i| i + 4);
+    (
+        response.starts_with(b"HTTP/1.1 200"),
+        response[split..].to_vec(),
+    )
+}
+
 /// The server's newest frame, over plain HTTP (waiting for the first one).
 fn server_frame(addr: SocketAddr) -> Value {
     let deadline = Instant::now() + Duration::from_secs(10);
     loop {
-        let mut stream = TcpStream::connect(addr).unwrap();
-        stream
-            .set_read_timeout(Some(Duration::from_secs(10)))
-            .unwrap();
-        write!(
-            stream,
-            "GET /frame.json HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
-        )
-        .unwrap();
-        let mut response = String::new();
-        stream.read_to_string(&mut response).unwrap();
-        if response.starts_with("HTTP/1.1 200") {
-            let body = response.split("\r\n\r\n").nth(1).unwrap();
-            return serde_json::from_str(body).unwrap();
+        let (ok, body) = http_get(addr, "/frame.json");
+        if ok {
+            return serde_json::from_slice(&body).unwrap();
         }
-        assert!(Instant::now() < deadline, "no frame: {response}");
+        let body = String::from_utf8_lossy(&body);
+        assert!(Instant::now() < deadline, "no frame: {body}");
         std::thread::sleep(Duration::from_millis(20));
     }
 }
@@ -879,20 +892,9 @@ fn in_camera_mode_the_camera_frame_and_the_detections_are_served() {
         "vision saw {detections}"
     );
     assert!(frame["camera"].as_u64().is_some());
-    let mut stream = TcpStream::connect(addr).unwrap();
-    stream
-        .set_read_timeout(Some(Duration::from_secs(10)))
-        .unwrap();
-    write!(
-        stream,
-        "GET /camera.png HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
-    )
-    .unwrap();
-    let mut response = Vec::new();
-    stream.read_to_end(&mut response).unwrap();
-    let split = response.windows(4).position(|w| w == b"\r\n\r\n").unwrap();
-    assert!(response.starts_with(b"HTTP/1.1 200"));
-    let image = image::load_from_memory(&response[split + 4..]).unwrap();
+    let (ok, png) = http_get(addr, "/camera.png");
+    assert!(ok);
+    let image = image::load_from_memory(&png).unwrap();
     // The top view of the field, the goals and a margin, 640 pixels wide.
     assert_eq!(image.width(), 640);
     let extent = (2740.0 + 2.0 * 180.0 + 200.0) / (1525.0 + 200.0);
