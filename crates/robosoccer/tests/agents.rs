@@ -3,9 +3,9 @@
 //! intruders without the key.
 
 use command::{AgentCommand, ServerConfig, TeamKey};
+use engine::agents::Agents;
+use engine::{Match, MatchConfig};
 use field::{RobotCommand, RobotId, TeamColor};
-use robosoccer::agents::Agents;
-use robosoccer::{Match, MatchConfig};
 use serde_json::Value;
 use std::net::{SocketAddr, UdpSocket};
 use std::process::Command;
@@ -225,7 +225,7 @@ fn spawn_agents(server: &str, keys: [&str; 2], names: [&str; 2]) -> Vec<std::pro
                         "--team-name",
                         names[i],
                     ])
-                    .env(robosoccer::agents::KEY_VARIABLE, keys[i])
+                    .env(engine::agents::KEY_VARIABLE, keys[i])
                     .stderr(std::process::Stdio::null())
                     .spawn()
                     .unwrap(),
@@ -342,15 +342,12 @@ fn an_agent_without_the_key_never_joins_and_the_server_says_who_is_missing() {
 fn an_agent_without_a_key_is_refused_with_one_line() {
     let out = Command::new(env!("CARGO_BIN_EXE_robosoccer"))
         .args(["agent", "--team", "blue", "--robot", "1"])
-        .env_remove(robosoccer::agents::KEY_VARIABLE)
+        .env_remove(engine::agents::KEY_VARIABLE)
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr.contains(robosoccer::agents::KEY_VARIABLE),
-        "{stderr}"
-    );
+    assert!(stderr.contains(engine::agents::KEY_VARIABLE), "{stderr}");
     let out = Command::new(env!("CARGO_BIN_EXE_robosoccer"))
         .args(["match", "--agents", "process", "--drop-datagrams", "2"])
         .output()

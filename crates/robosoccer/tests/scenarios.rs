@@ -1,7 +1,7 @@
 //! Skill scenarios over many seeded random trials (paper section 4.1).
 
-use robosoccer::scenario;
 use skills::ControlGains;
+use tools::scenario;
 
 #[test]
 fn go_to_point_reaches_random_targets_and_drives_backwards_to_those_behind() {

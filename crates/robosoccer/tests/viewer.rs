@@ -923,13 +923,13 @@ fn in_camera_mode_the_camera_frame_and_the_detections_are_served() {
 #[test]
 fn the_golden_sample_log_replays() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../ssl/tests/vectors/sample.log");
-    let recording = robosoccer::view::load_recording(&path).unwrap();
+    let recording = viewer::load_recording(&path).unwrap();
     assert!(!recording.frames.is_empty());
     assert_eq!(recording.scene.source, "replay");
     let timeline = recording.scene.timeline.unwrap();
     assert!(timeline.end >= timeline.start);
     // A file that is neither: one clear error.
-    let err = robosoccer::view::load_recording(Path::new("/nonexistent/x.log")).unwrap_err();
+    let err = viewer::load_recording(Path::new("/nonexistent/x.log")).unwrap_err();
     assert!(err.to_string().contains("cannot read"), "{err}");
 }
 

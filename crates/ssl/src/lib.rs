@@ -9,7 +9,9 @@
 //! - [`merge`]: one frame of the whole field from several cameras' frames.
 //! - [`net`]: UDP receivers and senders, multicast or unicast.
 //! - [`log`]: reading and writing SSL log files (plain or gzip, with the optional index).
+//! - [`convert`]: our field profiles, detection frames and times as SSL messages and back.
 
+pub mod convert;
 pub mod log;
 pub mod merge;
 pub mod net;

@@ -15,6 +15,8 @@
 //! - [`robot_filter`]: the constant-velocity Kalman filter of each robot.
 //! - [`Tracker`] (`tracker`): one team's view of the field, frame by frame: robots kept by
 //!   association, the ball by gating and confirmation.
+//! - [`recorded`]: a recorded stream of detection frames tracked offline, with the start
+//!   positions (which the paper assumes known) found from the first frames.
 //! - [`WorldModel`] (`world_model`): what the agents read, built by a tracker or, in
 //!   `truth` perception, straight from the simulator's state.
 
@@ -23,6 +25,7 @@ pub mod audit;
 pub mod ball_filter;
 pub mod ball_tracker;
 pub mod confirmation;
+pub mod recorded;
 pub mod robot_filter;
 mod tracker;
 mod world_model;

@@ -12,13 +12,20 @@
 //! - [`message`]: the scene, the frames and the controls, as they travel as JSON.
 //! - [`server`]: the HTTP and websocket server (axum) and its counters.
 //! - [`camera`]: the camera frame turned into a top view under the field drawing.
+//! - [`live`]: a match of the engine (or a team's world model) as scenes and frames; the
+//!   joystick; our match log written as it plays.
+//! - [`recording`]: our match logs and SSL log files read back and replayed.
 //! - `assets/`: the page (plain HTML, CSS and JavaScript, compiled into the binary).
 
 pub mod camera;
+pub mod live;
 pub mod message;
+pub mod recording;
 pub mod server;
 
+pub use live::ViewError;
 pub use message::{
     Control, Detections, EventView, Frame, RobotView, Scene, ServerMessage, Timeline,
 };
+pub use recording::{load_recording, Recording};
 pub use server::{Viewer, ViewerError, ViewerStats};

@@ -3,15 +3,13 @@
 //! and the referee's state as a `Referee` message ten times a second (type 3). Time is the
 //! simulation's, counted from a fixed epoch, so the same seed writes the same file.
 
-use crate::game::Match;
+use engine::Match;
 use field::{DetectionFrame, TeamColor};
+use ssl::convert::{detection, geometry, EPOCH_S};
 use ssl::log::{types, LogWriter};
 use ssl::prost::Message;
 use ssl::proto;
 use std::io::Write;
-
-/// The Unix time that simulation time 0 is written as (the vectors' epoch).
-pub const EPOCH_S: f64 = 1_700_000_000.0;
 
 pub struct SslLog<W: Write> {
     writer: LogWriter<W>,
@@ -26,112 +24,6 @@ fn nanos(t: f64) -> i64 {
 
 fn micros(t: f64) -> u64 {
     ((EPOCH_S + t) * 1e6).round() as u64
-}
-
-/// The field as SSL geometry (mm).
-pub fn geometry(profile: &field::Profile) -> proto::SslGeometryData {
-    let f = profile.field;
-    let line = |name: &str, x1: f64, y1: f64, x2: f64, y2: f64| proto::SslFieldLineSegment {
-        name: name.to_string(),
-        p1: proto::Vector2f {
-            x: x1 as f32,
-            y: y1 as f32,
-        },
-        p2: proto::Vector2f {
-            x: x2 as f32,
-            y: y2 as f32,
-        },
-        thickness: f.line_width as f32,
-        r#type: None,
-    };
-    let (hl, hw) = (f.half_length(), f.half_width());
-    proto::SslGeometryData {
-        field: proto::SslGeometryFieldSize {
-            field_length: f.length.round() as i32,
-            field_width: f.width.round() as i32,
-            goal_width: f.goal_width.round() as i32,
-            goal_depth: f.goal_depth.round() as i32,
-            boundary_width: 0,
-            field_lines: vec![
-                line("TopTouchLine", -hl, hw, hl, hw),
-                line("BottomTouchLine", -hl, -hw, hl, -hw),
-                line("LeftGoalLine", -hl, -hw, -hl, hw),
-                line("RightGoalLine", hl, -hw, hl, hw),
-                line("HalfwayLine", 0.0, -hw, 0.0, hw),
-            ],
-            field_arcs: vec![proto::SslFieldCircularArc {
-                name: "CenterCircle".into(),
-                center: proto::Vector2f { x: 0.0, y: 0.0 },
-                radius: f.center_circle_radius as f32,
-                a1: 0.0,
-                a2: std::f32::consts::TAU,
-                thickness: f.line_width as f32,
-                r#type: None,
-            }],
-            penalty_area_depth: Some(f.goal_area_depth.round() as i32),
-            penalty_area_width: Some(f.goal_area_width.round() as i32),
-            center_circle_radius: Some(f.center_circle_radius.round() as i32),
-            line_thickness: Some(f.line_width.round() as i32),
-            ball_radius: Some(profile.ball.radius() as f32),
-            ..Default::default()
-        },
-        calib: Vec::new(),
-        models: None,
-    }
-}
-
-/// The field profile whose size an SSL geometry gives, if any.
-pub fn profile_of(geometry: &proto::SslGeometryData) -> Option<field::FieldProfile> {
-    let length = geometry.field.field_length as f64;
-    field::FieldProfile::ALL
-        .into_iter()
-        .find(|p| (p.profile().field.length - length).abs() < 1.0)
-}
-
-/// One frame of detections as an SSL detection frame of camera 0.
-pub fn detection(frame: &DetectionFrame, frame_number: u32) -> proto::SslDetectionFrame {
-    let robot = |r: &field::RobotDetection| proto::SslDetectionRobot {
-        confidence: 1.0,
-        robot_id: r.id.map(u32::from),
-        x: r.x as f32,
-        y: r.y as f32,
-        orientation: r.orientation_rad.map(|o| o as f32),
-        pixel_x: 0.0,
-        pixel_y: 0.0,
-        height: None,
-    };
-    proto::SslDetectionFrame {
-        frame_number,
-        t_capture: EPOCH_S + frame.t,
-        t_sent: EPOCH_S + frame.t,
-        t_capture_camera: None,
-        camera_id: 0,
-        balls: frame
-            .balls
-            .iter()
-            .map(|b| proto::SslDetectionBall {
-                confidence: 1.0,
-                area: None,
-                x: b.x as f32,
-                y: b.y as f32,
-                z: None,
-                pixel_x: 0.0,
-                pixel_y: 0.0,
-            })
-            .collect(),
-        robots_yellow: frame
-            .robots
-            .iter()
-            .filter(|r| r.team == TeamColor::Yellow)
-            .map(robot)
-            .collect(),
-        robots_blue: frame
-            .robots
-            .iter()
-            .filter(|r| r.team == TeamColor::Blue)
-            .map(robot)
-            .collect(),
-    }
 }
 
 impl<W: Write> SslLog<W> {
@@ -260,5 +152,15 @@ pub fn referee_message(
         blue: team(TeamColor::Blue, names[0]),
         blue_team_on_positive_half: Some(r.attack_sign(TeamColor::Blue) < 0.0),
         ..Default::default()
+    }
+}
+
+impl<W: Write> engine::writers::FrameWriter for SslLog<W> {
+    fn write_frame(&mut self, game: &Match) -> std::io::Result<()> {
+        self.record(game)
+    }
+
+    fn finish(self: Box<Self>) -> std::io::Result<()> {
+        SslLog::finish(*self)?.flush()
     }
 }

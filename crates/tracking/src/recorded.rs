@@ -1,18 +1,19 @@
-//! `robosoccer track`: tracking a recorded stream of detection frames offline.
+//! Tracking a recorded stream of detection frames offline (`robosoccer track`, replays
+//! of SSL logs, and the opening of `robosoccer play`).
 //!
 //! Input: one JSON detection frame per line (`field::DetectionFrame`). The first frames
-//! give the start positions (the paper assumes them known): up to N robots per team,
-//! the detections of the first frames that stay where they are through most of the first
+//! give the start positions (the paper assumes them known): up to N robots per team, the
+//! detections of the first frames that stay where they are through most of the first
 //! `START_FRAMES` frames, so that spurious detections (which land somewhere new every
-//! frame) are not taken for robots; ids go in order of appearance per team. Output: one tracked frame per
-//! valid input line. Bad lines (malformed JSON, missing fields,
+//! frame) are not taken for robots; ids go in order of appearance per team. Output: one
+//! tracked frame per valid input line. Bad lines (malformed JSON, missing fields,
 //! non-finite numbers, time going backwards) are reported with their line number and
 //! skipped; the rest is tracked.
 
+use crate::{Tracker, TrackerConfig, WorldModel};
 use field::{DetectionFrame, Pose, Profile, RobotId, TeamColor, Vec2};
 use serde::Serialize;
 use std::io::BufRead;
-use tracking::{Tracker, TrackerConfig, WorldModel};
 
 /// Frames looked at to tell the robots standing at the start from spurious detections.
 const START_FRAMES: usize = 5;
@@ -165,64 +166,6 @@ pub fn track_lines(
     track_frames(frames, profile, config, predict, robots_per_team, emit)
 }
 
-/// The detection frames of an SSL log's vision records, numbered by record (1 = the
-/// first record); other records are passed over.
-pub fn log_frames<R: std::io::Read>(
-    log: ssl::log::LogReader<R>,
-) -> impl Iterator<Item = std::io::Result<(usize, Result<DetectionFrame, String>)>> {
-    use ssl::prost::Message;
-    log.enumerate().filter_map(|(index, record)| {
-        let record = match record {
-            Ok(record) => record,
-            Err(ssl::log::LogError::Io(e)) => return Some(Err(e)),
-            Err(e) => return Some(Ok((index + 1, Err(e.to_string())))),
-        };
-        if record.kind != ssl::log::types::VISION_2014 {
-            return None;
-        }
-        let frame = ssl::proto::SslWrapperPacket::decode(&record.payload[..])
-            .map_err(|e| format!("not an SSL_WrapperPacket: {e}"))
-            .and_then(|packet| packet.detection.ok_or_else(|| "no detection".to_string()));
-        match frame {
-            // Geometry-only packets are no frames.
-            Err(reason) if reason == "no detection" => None,
-            Err(reason) => Some(Ok((index + 1, Err(reason)))),
-            Ok(d) => Some(Ok((index + 1, Ok(detection_frame_of(&d, d.t_capture))))),
-        }
-    })
-}
-
-/// An SSL detection frame as ours, at time `t`.
-pub fn detection_frame_of(d: &ssl::proto::SslDetectionFrame, t: f64) -> DetectionFrame {
-    let robot = |team: field::TeamColor| {
-        move |r: &ssl::proto::SslDetectionRobot| field::RobotDetection {
-            team,
-            x: r.x as f64,
-            y: r.y as f64,
-            orientation_rad: r.orientation.map(|o| o as f64),
-            id: r.robot_id.and_then(|i| u8::try_from(i).ok()),
-        }
-    };
-    let mut robots: Vec<field::RobotDetection> = d
-        .robots_blue
-        .iter()
-        .map(robot(field::TeamColor::Blue))
-        .collect();
-    robots.extend(d.robots_yellow.iter().map(robot(field::TeamColor::Yellow)));
-    DetectionFrame {
-        t,
-        balls: d
-            .balls
-            .iter()
-            .map(|b| field::BallDetection {
-                x: b.x as f64,
-                y: b.y as f64,
-            })
-            .collect(),
-        robots,
-    }
-}
-
 /// Tracks numbered frames (a parse failure is skipped with its reason), calling `emit`
 /// with each tracked frame; returns what was skipped.
 pub fn track_frames(
@@ -279,7 +222,7 @@ pub fn track_frames(
 /// spurious detections land somewhere new every frame: for each team, the `per_team`
 /// detections of the first two frames found again closest, in the most frames, are the
 /// robots; the ball likewise.
-pub(crate) fn start_positions(
+pub fn start_positions(
     frames: &[DetectionFrame],
     per_team: usize,
 ) -> (Vec<(RobotId, Pose)>, Option<Vec2>) {

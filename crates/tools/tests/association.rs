@@ -1,8 +1,8 @@
 //! Identity keeping over whole matches in `detections` mode (5 % missed detections,
 //! about 100 spurious detections per frame), against the simulator's truth.
 
-use robosoccer::bench;
-use robosoccer::MatchConfig;
+use engine::MatchConfig;
+use tools::bench;
 use tracking::Association;
 
 #[test]

@@ -3,12 +3,13 @@
 //! embedded referee's `Referee` messages, and takes `RobotControl` on the blue and yellow
 //! control ports (answering `RobotControlResponse`), at real time or faster.
 
-use crate::ssl_log::{detection, geometry, referee_message};
+use crate::log::referee_message;
 use field::{FieldProfile, RobotCommand, RobotFrame, RobotId, TeamColor};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use sim::{perception, DetectionNoise, Referee, SimConfig, Simulator};
+use ssl::convert::{detection, geometry};
 use ssl::prost::Message;
 use ssl::proto;
 use std::net::{SocketAddr, UdpSocket};

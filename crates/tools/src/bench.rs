@@ -1,7 +1,7 @@
 //! Whole-pipeline figures: simulated seconds per wall second for a whole match, and how
 //! each association method keeps identities as detections get missed.
 
-use crate::game::{Match, MatchConfig, MatchError, Perception};
+use engine::{Match, MatchConfig, MatchError, Perception};
 use serde::Serialize;
 use std::time::Instant;
 use tracking::Association;

@@ -1,5 +1,6 @@
-//! `robosoccer vision`: rendering test frames to PNG with their truth, detecting the
-//! objects in PNG images, and drawing what was found over an image.
+//! Images for the vision pipeline (`robosoccer vision`): rendering test frames to PNG with
+//! their truth, detecting the objects in PNG images, and drawing what was found over an
+//! image.
 
 use field::{CameraFrame, FieldProfile, RobotFrame};
 use rand::SeedableRng;

@@ -3,7 +3,6 @@
 //! simulator as the simulation protocol's local velocity (forward, left = 0, angular: the
 //! differential drive still obeys its non-holonomic constraint) or as grSim packets.
 
-use crate::track::start_positions;
 use field::{DetectionFrame, FieldProfile, RobotCommand, TeamColor};
 use serde::Serialize;
 use ssl::prost::Message;
@@ -11,6 +10,7 @@ use ssl::proto;
 use std::net::SocketAddr;
 use std::time::{Duration, Instant};
 use team::{team_by_name, Brain, TeamOptions};
+use tracking::recorded::start_positions;
 use tracking::{Situation, Tracker, TrackerConfig};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -119,7 +119,7 @@ pub fn play(
     };
     let mut tracker = Tracker::new(config.team, &profile, tracker_config(&profile));
     let mut opening: Vec<DetectionFrame> = Vec::new();
-    let scene = |p: &field::Profile| crate::view::scene_of_team(p, config.team, built.name());
+    let scene = |p: &field::Profile| viewer::live::scene_of_team(p, config.team, built.name());
     let viewer = match config.view {
         Some(addr) => {
             let v = viewer::Viewer::start(addr, &scene(&profile)).map_err(std::io::Error::other)?;
@@ -192,7 +192,7 @@ pub fn play(
             continue;
         };
         if let Some(g) = &packet.geometry {
-            if let Some(p) = crate::ssl_log::profile_of(g) {
+            if let Some(p) = ssl::convert::profile_of(g) {
                 if p != field {
                     field = p;
                     profile = field.profile();
@@ -221,7 +221,7 @@ pub fn play(
             continue;
         }
         last_t = t;
-        let frame = crate::track::detection_frame_of(&d, t);
+        let frame = ssl::convert::detection_frame_of(&d, t);
         if opening.len() < 5 {
             opening.push(frame);
             if opening.len() == 5 {
@@ -296,7 +296,7 @@ pub fn play(
             // Nothing to pause in someone else's simulator: controls are dropped.
             let _ = v.take_controls();
             let thoughts: Vec<_> = brains.iter().map(|b| b.thought()).collect();
-            v.publish(&crate::view::frame_of_model(&model, &frames, &thoughts));
+            v.publish(&viewer::live::frame_of_model(&model, &frames, &thoughts));
         }
         if config.duration.is_some_and(|d| t >= d) {
             break;

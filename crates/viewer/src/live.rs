@@ -1,33 +1,30 @@
-//! Watching matches in the web viewer (`crates/viewer`): `match --view` plays a match in
-//! real time in the page, `match --drive ROBOT` hands a home robot to the keyboard (the
-//! paper's visitors driving a robot), `match --record FILE` writes our match log (the
-//! viewer's messages, one JSON object a line) and `view FILE` replays one of those, or an
-//! SSL log file tracked by our tracker.
+//! Live matches in the viewer: `match --view` plays a match in real time in the page,
+//! `match --drive ROBOT` hands a home robot to the keyboard (the paper's visitors driving a
+//! robot), `match --record FILE` writes our match log (the viewer's messages, one JSON
+//! object a line), and a team playing elsewhere (`play --view`) shows its own world model.
 
-use crate::game::Match;
-use crate::report::MatchReport;
-use field::{FieldProfile, RobotCommand, RobotFrame, RobotId, TeamColor};
+use crate::{Control, Detections, EventView, Frame, RobotView, Scene, Viewer};
+use engine::{Match, MatchReport};
+use field::{RobotCommand, RobotFrame, RobotId, TeamColor};
 use sim::{MatchEvent, MatchEventKind};
 use std::collections::HashMap;
-use std::io::{BufRead, Write};
+use std::io::Write;
 use std::net::SocketAddr;
-use std::path::Path;
 use std::time::{Duration, Instant};
-use viewer::{Control, Detections, EventView, Frame, RobotView, Scene, Timeline, Viewer};
 
 /// The events a frame carries, for clients that join late.
-const RECENT_EVENTS: usize = 8;
+pub(crate) const RECENT_EVENTS: usize = 8;
 /// How far ahead the ball's predicted path reaches, s, and its step.
 const PREDICTION: (f64, f64) = (1.5, 0.1);
 /// A joystick that has not spoken for this long lets go, s.
 const JOYSTICK_TIMEOUT: f64 = 0.5;
 /// A session never advances more than this much match time in one go after a stall, s.
-const MAX_CATCH_UP: f64 = 0.25;
+pub(crate) const MAX_CATCH_UP: f64 = 0.25;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ViewError {
     #[error(transparent)]
-    Viewer(#[from] viewer::ViewerError),
+    Viewer(#[from] crate::ViewerError),
     #[error("{path}: {reason}")]
     Read { path: String, reason: String },
     #[error("{path}: line {line}: {reason}")]
@@ -59,8 +56,8 @@ pub fn scene_of(game: &Match, driven: Option<RobotId>) -> Scene {
         source: "live".into(),
         timeline: None,
         driven,
-        camera_extent: (game.config().perception == crate::Perception::Camera)
-            .then(|| viewer::camera::top_view_extent(&profile.field)),
+        camera_extent: (game.config().perception == engine::Perception::Camera)
+            .then(|| crate::camera::top_view_extent(&profile.field)),
     }
 }
 
@@ -109,7 +106,7 @@ pub fn frame_of(game: &Match, paused: bool, speed: f64, driven: Option<RobotId>)
 }
 
 /// One robot as the page draws it, rounded for the wire.
-fn robot_view(
+pub(crate) fn robot_view(
     id: RobotId,
     position: field::Vec2,
     heading: Option<f64>,
@@ -205,7 +202,7 @@ pub fn frame_of_model(
     }
 }
 
-fn predicted_path(ball: tracking::BallEstimate) -> Vec<[f64; 2]> {
+pub(crate) fn predicted_path(ball: tracking::BallEstimate) -> Vec<[f64; 2]> {
     let (horizon, step) = PREDICTION;
     let n = (horizon / step).round() as usize;
     (0..=n)
@@ -305,7 +302,7 @@ pub struct Recorder<W: Write> {
 
 impl<W: Write> Recorder<W> {
     pub fn new(mut out: W, scene: &Scene) -> std::io::Result<Recorder<W>> {
-        write_message(&mut out, &viewer::ServerMessage::Scene(scene.clone()))?;
+        write_message(&mut out, &crate::ServerMessage::Scene(scene.clone()))?;
         Ok(Recorder {
             out,
             written: Vec::new(),
@@ -327,7 +324,7 @@ impl<W: Write> Recorder<W> {
             detections: None,
             ..frame.clone()
         };
-        write_message(&mut self.out, &viewer::ServerMessage::Frame(frame))
+        write_message(&mut self.out, &crate::ServerMessage::Frame(frame))
     }
 
     pub fn finish(mut self) -> std::io::Result<W> {
@@ -336,7 +333,34 @@ impl<W: Write> Recorder<W> {
     }
 }
 
-fn write_message(out: &mut impl Write, message: &viewer::ServerMessage) -> std::io::Result<()> {
+/// Our match log of a match of the engine (`match --record`): its scene, then each frame
+/// as the viewer draws it.
+pub struct MatchLog<W: Write> {
+    recorder: Recorder<W>,
+    driven: Option<RobotId>,
+}
+
+impl<W: Write> MatchLog<W> {
+    pub fn new(out: W, game: &Match, driven: Option<RobotId>) -> std::io::Result<MatchLog<W>> {
+        Ok(MatchLog {
+            recorder: Recorder::new(out, &scene_of(game, driven))?,
+            driven,
+        })
+    }
+}
+
+impl<W: Write> engine::writers::FrameWriter for MatchLog<W> {
+    fn write_frame(&mut self, game: &Match) -> std::io::Result<()> {
+        self.recorder
+            .record(&frame_of(game, false, 1.0, self.driven))
+    }
+
+    fn finish(self: Box<Self>) -> std::io::Result<()> {
+        self.recorder.finish().map(|_| ())
+    }
+}
+
+fn write_message(out: &mut impl Write, message: &crate::ServerMessage) -> std::io::Result<()> {
     let line = serde_json::to_string(message).map_err(std::io::Error::other)?;
     writeln!(out, "{line}")
 }
@@ -513,341 +537,10 @@ fn show(v: &Viewer, game: &Match, paused: bool, speed: f64, driven: Option<Robot
     if let (Some(number), Some(image), Some(calibration)) =
         (frame.camera, game.camera_frame(), game.camera_calibration())
     {
-        let extent = viewer::camera::top_view_extent(&game.profile().field);
+        let extent = crate::camera::top_view_extent(&game.profile().field);
         v.publish_camera(number, image, calibration, extent);
     }
     v.publish(&frame);
-}
-
-/// A recorded match, ready to replay.
-#[derive(Debug, Clone)]
-pub struct Recording {
-    pub scene: Scene,
-    /// In time order.
-    pub frames: Vec<Frame>,
-}
-
-/// Reads our match log (`match --record`) or an SSL log file (`match --log`, ssl-vision,
-/// the game controller), whichever `path` is.
-pub fn load_recording(path: &Path) -> Result<Recording, ViewError> {
-    let name = path.display().to_string();
-    let read_error = |reason: String| ViewError::Read {
-        path: name.clone(),
-        reason,
-    };
-    let mut file = std::io::BufReader::new(
-        std::fs::File::open(path).map_err(|e| read_error(format!("cannot read: {e}")))?,
-    );
-    let head = file
-        .fill_buf()
-        .map_err(|e| read_error(format!("cannot read: {e}")))?;
-    let ssl = head.starts_with(b"SSL_LOG_FILE") || head.starts_with(&[0x1f, 0x8b]);
-    let mut recording = if ssl {
-        let log = ssl::log::open(path).map_err(|e| read_error(e.to_string()))?;
-        ssl_recording(log, &name)?
-    } else {
-        our_recording(file, &name)?
-    };
-    if recording.frames.is_empty() {
-        return Err(ViewError::Empty(name));
-    }
-    recording.frames.sort_by(|a, b| a.t.total_cmp(&b.t));
-    let mut events: Vec<EventView> = Vec::new();
-    for frame in &recording.frames {
-        for e in &frame.events {
-            if !events.iter().any(|k| k.t == e.t && k.text == e.text) {
-                events.push(e.clone());
-            }
-        }
-    }
-    events.sort_by(|a, b| a.t.total_cmp(&b.t));
-    let (start, end) = (
-        recording.frames[0].t,
-        recording.frames[recording.frames.len() - 1].t,
-    );
-    recording.scene.source = "replay".into();
-    recording.scene.driven = None;
-    recording.scene.camera_extent = None;
-    recording.scene.timeline = Some(Timeline { start, end, events });
-    Ok(recording)
-}
-
-fn our_recording(file: impl BufRead, name: &str) -> Result<Recording, ViewError> {
-    let mut scene = None;
-    let mut frames = Vec::new();
-    for (i, line) in file.lines().enumerate() {
-        let line_error = |reason: String| ViewError::Line {
-            path: name.to_string(),
-            line: i + 1,
-            reason,
-        };
-        let line = line.map_err(|e| line_error(e.to_string()))?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        match serde_json::from_str::<viewer::ServerMessage>(&line) {
-            Ok(viewer::ServerMessage::Scene(s)) => scene = Some(s),
-            Ok(viewer::ServerMessage::Frame(f)) if scene.is_some() => frames.push(f),
-            Ok(viewer::ServerMessage::Frame(_)) => {
-                return Err(line_error("a frame before the scene".into()))
-            }
-            Err(e) => return Err(line_error(format!("not a robosoccer match log line ({e})"))),
-        }
-    }
-    let scene = scene.ok_or_else(|| ViewError::Empty(name.to_string()))?;
-    Ok(Recording { scene, frames })
-}
-
-/// An SSL log as a recording: the detections tracked by our tracker (robots, ball and the
-/// EKF's predicted path), the score and team names from the referee messages, a goal
-/// event wherever a score goes up.
-fn ssl_recording<R: std::io::Read>(
-    log: ssl::log::LogReader<R>,
-    name: &str,
-) -> Result<Recording, ViewError> {
-    use ssl::prost::Message;
-    let read_error = |reason: String| ViewError::Read {
-        path: name.to_string(),
-        reason,
-    };
-    let mut geometry: Option<ssl::proto::SslGeometryData> = None;
-    let mut teams = ["blue".to_string(), "yellow".to_string()];
-    // (time, blue, yellow) whenever the score changes, and the first detection's time.
-    let mut scores: Vec<(f64, [u32; 2])> = Vec::new();
-    let mut camera_frames: Vec<(f64, ssl::proto::SslDetectionFrame)> = Vec::new();
-    let mut t0: Option<i64> = None;
-    let mut camera_ids = std::collections::BTreeSet::new();
-    for record in log {
-        let record = record.map_err(|e| read_error(e.to_string()))?;
-        let origin = *t0.get_or_insert(record.timestamp_ns);
-        let t = (record.timestamp_ns - origin) as f64 / 1e9;
-        match record.kind {
-            ssl::log::types::VISION_2014 => {
-                let Ok(packet) = ssl::proto::SslWrapperPacket::decode(&record.payload[..]) else {
-                    continue;
-                };
-                if packet.geometry.is_some() {
-                    geometry = packet.geometry;
-                }
-                if let Some(d) = packet.detection {
-                    camera_ids.insert(d.camera_id);
-                    camera_frames.push((t, d));
-                }
-            }
-            ssl::log::types::REFBOX_2013 => {
-                let Ok(referee) = ssl::proto::Referee::decode(&record.payload[..]) else {
-                    continue;
-                };
-                teams = [referee.blue.name.clone(), referee.yellow.name.clone()];
-                let score = [referee.blue.score, referee.yellow.score];
-                if scores.last().map(|(_, s)| *s) != Some(score) {
-                    scores.push((t, score));
-                }
-            }
-            _ => {}
-        }
-    }
-    let profile = geometry
-        .as_ref()
-        .and_then(crate::ssl_log::profile_of)
-        .unwrap_or(FieldProfile::Robocup97)
-        .profile();
-    // The field drawn is the one the log describes, whatever profile tracks it.
-    let field = geometry
-        .as_ref()
-        .map_or(profile.field, |g| field_of(&g.field));
-    let ball_radius = geometry
-        .as_ref()
-        .and_then(|g| g.field.ball_radius)
-        .map(f64::from);
-    // ssl-vision sends a frame per camera: the tracker gets one frame of the whole field
-    // per cycle of the cameras.
-    let mut merger = ssl::merge::CameraMerger::new(camera_ids.len());
-    let detections: Vec<field::DetectionFrame> = camera_frames
-        .into_iter()
-        .filter_map(|(t, d)| merger.push(d).map(|m| (t, m)))
-        .map(|(t, m)| crate::track::detection_frame_of(&m, t))
-        .collect();
-    let frames_in = detections
-        .into_iter()
-        .enumerate()
-        .map(|(i, f)| Ok((i + 1, Ok(f))));
-    let mut tracked = Vec::new();
-    crate::track::track_frames(
-        frames_in,
-        &profile,
-        tracking::TrackerConfig {
-            use_ids: true,
-            ..tracking::TrackerConfig::for_profile(&profile)
-        },
-        0.0,
-        profile.robots_per_team,
-        |f| tracked.push(f.clone()),
-    )
-    .map_err(|e| read_error(e.to_string()))?;
-    let mut goals: Vec<EventView> = Vec::new();
-    for pair in scores.windows(2) {
-        let ((_, before), (t, after)) = (pair[0], pair[1]);
-        for (i, team) in ["blue", "yellow"].iter().enumerate() {
-            if after[i] > before[i] {
-                goals.push(EventView {
-                    t,
-                    kind: "goal".into(),
-                    text: format!("goal for {team} ({} : {})", after[0], after[1]),
-                });
-            }
-        }
-    }
-    let base = RobotFrame::Base;
-    let frames = tracked
-        .iter()
-        .map(|f| {
-            let score = scores
-                .iter()
-                .rev()
-                .find(|(t, _)| *t <= f.t)
-                .map_or([0, 0], |(_, s)| *s);
-            let recent: Vec<EventView> = goals.iter().filter(|g| g.t <= f.t).cloned().collect();
-            Frame {
-                t: f.t,
-                score,
-                paused: false,
-                speed: 1.0,
-                robots: f
-                    .robots
-                    .iter()
-                    .map(|r| {
-                        let id = RobotId::new(r.team, r.id);
-                        let at = field::Vec2::new(r.x, r.y);
-                        robot_view(id, at, r.orientation_rad, base, None)
-                    })
-                    .collect(),
-                ball: f.ball.as_ref().map(|b| [b.x, b.y]),
-                predicted: f
-                    .ball
-                    .as_ref()
-                    .map(|b| {
-                        predicted_path(tracking::BallEstimate {
-                            position: field::Vec2::new(b.x, b.y),
-                            velocity: field::Vec2::new(b.vx, b.vy),
-                            lambda: b.lambda,
-                            time_step: profile.frame_period(),
-                            covariance: [[0.0; 5]; 5],
-                        })
-                    })
-                    .unwrap_or_default(),
-                events: recent[recent.len().saturating_sub(RECENT_EVENTS)..].to_vec(),
-                detections: None,
-                camera: None,
-            }
-        })
-        .collect();
-    let duration = tracked.last().map_or(0.0, |f| f.t);
-    Ok(Recording {
-        scene: Scene {
-            title: format!("{} vs {} (SSL log)", teams[0], teams[1]),
-            field,
-            ball_radius: ball_radius.unwrap_or(profile.ball.radius()),
-            teams,
-            duration,
-            source: "replay".into(),
-            timeline: None,
-            driven: None,
-            camera_extent: None,
-        },
-        frames,
-    })
-}
-
-/// The field an SSL geometry describes.
-fn field_of(f: &ssl::proto::SslGeometryFieldSize) -> field::Field {
-    field::Field {
-        length: f.field_length as f64,
-        width: f.field_width as f64,
-        goal_width: f.goal_width as f64,
-        goal_depth: f.goal_depth as f64,
-        boundary: field::Boundary::RunOff {
-            margin: f.boundary_width as f64,
-        },
-        center_circle_radius: f.center_circle_radius.unwrap_or(500) as f64,
-        line_width: f.line_thickness.unwrap_or(10) as f64,
-        goal_area_depth: f.penalty_area_depth.unwrap_or(0) as f64,
-        goal_area_width: f.penalty_area_width.unwrap_or(0) as f64,
-    }
-}
-
-/// Serves `recording` until `stop` says so: plays it from `speed` on at the page's speed,
-/// pauses at its end, seeks and steps as asked. `announce` hears the address.
-pub fn replay(
-    recording: &Recording,
-    addr: SocketAddr,
-    speed: f64,
-    mut announce: impl FnMut(SocketAddr),
-    stop: impl Fn() -> bool,
-) -> Result<(), ViewError> {
-    let viewer = Viewer::start(addr, &recording.scene)?;
-    announce(viewer.addr());
-    let frames = &recording.frames;
-    let events: &[EventView] = recording
-        .scene
-        .timeline
-        .as_ref()
-        .map_or(&[], |t| &t.events[..]);
-    let (start, end) = (frames[0].t, frames[frames.len() - 1].t);
-    let mut cursor = start;
-    let (mut paused, mut speed) = (false, speed);
-    let mut last = Instant::now();
-    let mut shown: Option<(usize, bool, f64)> = None;
-    // The frame showing at `t`: the last one at or before it.
-    let at = |t: f64| {
-        frames
-            .partition_point(|f| f.t <= t + 1e-9)
-            .saturating_sub(1)
-    };
-    while !stop() {
-        for control in viewer.take_controls() {
-            match control {
-                Control::Pause => paused = true,
-                Control::Play => {
-                    if cursor >= end {
-                        cursor = start;
-                    }
-                    paused = false;
-                }
-                Control::Speed { speed: s } => speed = s,
-                Control::Step => {
-                    paused = true;
-                    cursor = frames.get(at(cursor) + 1).map_or(end, |f| f.t);
-                }
-                Control::Seek { t } => cursor = t.clamp(start, end),
-                Control::Drive { .. } => {}
-            }
-        }
-        let now = Instant::now();
-        if !paused {
-            cursor += (now - last).as_secs_f64() * speed;
-            if cursor >= end {
-                cursor = end;
-                paused = true;
-            }
-        }
-        last = now;
-        let index = at(cursor);
-        if shown != Some((index, paused, speed)) {
-            let t = frames[index].t;
-            let upto = events.partition_point(|e| e.t <= t + 1e-9);
-            let frame = Frame {
-                paused,
-                speed,
-                events: events[upto.saturating_sub(RECENT_EVENTS)..upto].to_vec(),
-                ..frames[index].clone()
-            };
-            viewer.publish(&frame);
-            shown = Some((index, paused, speed));
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    Ok(())
 }
 
 /// Arrow keys from the terminal (crossterm, raw mode while it lasts).
@@ -951,6 +644,7 @@ mod terminal {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use field::FieldProfile;
 
     #[test]
     fn a_recording_writes_each_event_once_and_no_detections() {

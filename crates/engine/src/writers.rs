@@ -1,0 +1,99 @@
+//! Files a match writes as it plays (`match --detections-out`, `--log`, `--record`): each
+//! writer sees every frame; one that fails writes no more, and its error is told when the
+//! match is over, naming the file.
+
+use crate::game::Match;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Something that writes a match frame by frame.
+pub trait FrameWriter {
+    /// Writes what `game` shows after its latest frame.
+    fn write_frame(&mut self, game: &Match) -> std::io::Result<()>;
+    /// Writes what is left and flushes.
+    fn finish(self: Box<Self>) -> std::io::Result<()>;
+}
+
+/// A writer failed: the file and what went wrong.
+#[derive(Debug, thiserror::Error)]
+#[error("writing {}: {source}", path.display())]
+pub struct WriteError {
+    pub path: PathBuf,
+    pub source: std::io::Error,
+}
+
+struct Entry {
+    path: PathBuf,
+    writer: Box<dyn FrameWriter>,
+    failed: Option<std::io::Error>,
+}
+
+/// The writers of one match, in the order they were added.
+#[derive(Default)]
+pub struct Writers {
+    entries: Vec<Entry>,
+}
+
+impl Writers {
+    pub fn add(&mut self, path: PathBuf, writer: Box<dyn FrameWriter>) {
+        self.entries.push(Entry {
+            path,
+            writer,
+            failed: None,
+        });
+    }
+
+    /// Every writer that has not failed writes the frame.
+    pub fn write_frame(&mut self, game: &Match) {
+        for entry in self.entries.iter_mut().filter(|e| e.failed.is_none()) {
+            if let Err(e) = entry.writer.write_frame(game) {
+                entry.failed = Some(e);
+            }
+        }
+    }
+
+    /// Finishes every writer; the first failure, if any, with its file.
+    pub fn finish(self) -> Result<(), WriteError> {
+        let mut first = None;
+        for entry in self.entries {
+            let failure = match entry.failed {
+                Some(e) => Some(e),
+                None => entry.writer.finish().err(),
+            };
+            if let (None, Some(source)) = (&first, failure) {
+                first = Some(WriteError {
+                    path: entry.path,
+                    source,
+                });
+            }
+        }
+        first.map_or(Ok(()), Err)
+    }
+}
+
+/// Every frame's detections, one JSON object a line (for `robosoccer track`).
+pub struct DetectionsWriter<W: Write> {
+    out: W,
+}
+
+impl<W: Write> DetectionsWriter<W> {
+    pub fn new(out: W) -> DetectionsWriter<W> {
+        DetectionsWriter { out }
+    }
+}
+
+impl<W: Write> FrameWriter for DetectionsWriter<W> {
+    fn write_frame(&mut self, game: &Match) -> std::io::Result<()> {
+        match game.last_detections() {
+            Some(frame) => {
+                let line = serde_json::to_string(frame).map_err(std::io::Error::other)?;
+                writeln!(self.out, "{line}")
+            }
+            None => Ok(()),
+        }
+    }
+
+    fn finish(mut self: Box<Self>) -> std::io::Result<()> {
+        self.out.flush()
+    }
+}

@@ -1,0 +1,105 @@
+//! `robosoccer play`: a team as an SSL client of a simulator or a real field.
+
+use super::args::{field_names, field_profile, parse_duration, team_color, team_colors, TeamArgs};
+use super::{announce, fail};
+use clap::{Args, ValueEnum};
+use field::TeamColor;
+use ssl_bridge::play::{PlayConfig, SimulatorKind};
+use std::net::SocketAddr;
+use std::process::ExitCode;
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SimulatorArg {
+    /// The SSL simulation protocol (ER-Force simulator, grSim, `sim --serve`).
+    SslSim,
+    /// grSim's own packets.
+    Grsim,
+}
+
+#[derive(Args)]
+pub struct PlayArgs {
+    #[arg(long, value_parser = team_colors())]
+    team: String,
+    #[command(flatten)]
+    brain: TeamArgs,
+    /// SSL vision (SSL_WrapperPacket), multicast group or unicast address to bind.
+    #[arg(long, default_value = "224.5.23.2:10006")]
+    vision: SocketAddr,
+    /// The game controller's Referee stream; without one, plays as after FORCE_START.
+    #[arg(long)]
+    referee: Option<SocketAddr>,
+    /// Where the robot commands go (default: the simulator's port for the team).
+    #[arg(long)]
+    commands: Option<SocketAddr>,
+    #[arg(long, value_enum, default_value = "ssl-sim")]
+    simulator: SimulatorArg,
+    /// The field until the vision's geometry says otherwise.
+    #[arg(long, default_value = "robocup97", value_parser = field_names())]
+    field: String,
+    /// Stop after this many seconds of vision time.
+    #[arg(long, value_parser = parse_duration)]
+    duration: Option<f64>,
+    /// The network interface (IPv4 address) for multicast.
+    #[arg(long)]
+    interface: Option<std::net::Ipv4Addr>,
+    /// Serve the web viewer at ADDR (127.0.0.1:8080 when no ADDR is given): the team's
+    /// own picture of the game, with what its robots think.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8080")]
+    view: Option<SocketAddr>,
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: PlayArgs) -> ExitCode {
+    let field = match field_profile(&args.field) {
+        Ok(f) => f,
+        Err(e) => return fail(e, 2),
+    };
+    let options = match args.brain.options() {
+        Ok(options) => options,
+        Err(e) => return fail(e, 2),
+    };
+    let team = team_color(&args.team);
+    let simulator = match args.simulator {
+        SimulatorArg::SslSim => SimulatorKind::SslSim,
+        SimulatorArg::Grsim => SimulatorKind::Grsim,
+    };
+    let default_port = match (simulator, team) {
+        (SimulatorKind::Grsim, _) => 20011,
+        (_, TeamColor::Blue) => 10301,
+        (_, TeamColor::Yellow) => 10302,
+    };
+    if args.referee.is_none() {
+        eprintln!("no referee stream (--referee): playing as after FORCE_START");
+    }
+    let config = PlayConfig {
+        team,
+        team_name: args.brain.team_name,
+        options,
+        vision: args.vision,
+        referee: args.referee,
+        commands: args
+            .commands
+            .unwrap_or(SocketAddr::from(([127, 0, 0, 1], default_port))),
+        simulator,
+        field,
+        duration: args.duration,
+        vision_timeout: std::time::Duration::from_secs(5),
+        interface: args.interface,
+        view: args.view,
+    };
+    match ssl_bridge::play::play(&config, |addr| announce(addr, "")) {
+        Ok(report) => {
+            if args.json {
+                println!("{}", serde_json::to_string(&report).unwrap_or_default());
+            } else {
+                println!(
+                    "{} vision packets ({:.1} Hz), {} referee packets, {} robot commands sent, field {}",
+                    report.vision_packets, report.vision_rate_hz, report.referee_packets, report.commands_sent, report.field
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(e, 2),
+    }
+}
