@@ -10,7 +10,7 @@
 //! - [`images`]: camera frames as image files, for the colour vision of Section 3.1:
 //!   rendering test frames with their truth, detecting objects in images, overlays and
 //!   colour calibration (`robosoccer vision`).
-//! - [`bench`]: speed figures of the whole loop and of its parts, and identity keeping
+//! - [`bench`](mod@bench): speed figures of the whole loop and of its parts, and identity keeping
 //!   of the association methods of Section 3.2 (`robosoccer bench`).
 
 pub mod bench;
