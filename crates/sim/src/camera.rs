@@ -5,8 +5,10 @@
 //!
 //! Speed comes from doing the expensive work once: every pixel's field coordinate and the
 //! static scene (field, lines, walls, goals, lighting) are computed when the renderer is
-//! built; a frame copies the background, paints the few pixels under each object and
-//! adds a slice of a precomputed noise texture.
+//! built. The objects and specks are painted onto a kept copy of the static scene, the
+//! frame is that copy plus a slice of a precomputed noise texture (one pass over the
+//! image), and the painted rectangles are then put back from the static scene: a frame
+//! costs about one copy of the image and the few pixels under the objects.
 
 use field::{
     geometry::unit, Boundary, Calibration, CameraFrame, Markers, Palette, Profile, RobotState,
@@ -65,6 +67,10 @@ pub struct Renderer {
     background: Vec<u8>,
     /// Sensor noise, twice the frame's size, read from a random offset each frame.
     noise_texture: Vec<i8>,
+    /// The static scene, on which each frame's objects are painted and then erased.
+    canvas: Vec<u8>,
+    /// Pixel rectangles painted on `canvas` this frame: [u0, u1, v0, v1], inclusive.
+    painted: Vec<[usize; 4]>,
     rng: ChaCha8Rng,
     /// Paint orientation patches on both teams (self-play) or only on blue.
     pub patches_on_both_teams: bool,
@@ -133,8 +139,10 @@ impl Renderer {
             noise,
             field_of_pixel,
             gain,
+            canvas: background.clone(),
             background,
             noise_texture,
+            painted: Vec::new(),
             rng,
             patches_on_both_teams: true,
         }
@@ -153,15 +161,17 @@ impl Renderer {
             self.calibration.width as usize,
             self.calibration.height as usize,
         );
-        let mut frame = CameraFrame {
+        let mut canvas = CameraFrame {
             t: state.t,
             width: w as u32,
             height: h as u32,
-            rgb: self.background.clone(),
+            rgb: std::mem::take(&mut self.canvas),
         };
+        let mut painted = std::mem::take(&mut self.painted);
+        painted.clear();
         let mut drawn_robots = Vec::new();
         for robot in &state.robots {
-            self.paint_robot(&mut frame, robot);
+            self.paint_robot(&mut canvas, robot, &mut painted);
             if let Some(px) = self.calibration.field_to_pixel(robot.pose.position) {
                 let p = robot.pose.position;
                 drawn_robots.push((
@@ -176,7 +186,7 @@ impl Renderer {
         let ball = state.ball.position;
         let ball_colour = self.palette.ball;
         let r = self.ball_radius;
-        self.paint(&mut frame, ball, r, |p| (p - ball).norm() - r, ball_colour);
+        painted.extend(self.paint(&mut canvas, ball, r, |p| (p - ball).norm() - r, ball_colour));
         let drawn_ball = self
             .calibration
             .field_to_pixel(ball)
@@ -185,12 +195,31 @@ impl Renderer {
                 px: [px.x, px.y],
                 field_mm: [ball.x, ball.y],
             });
-        self.paint_specks(&mut frame);
-        self.add_sensor_noise(&mut frame);
+        self.paint_specks(&mut canvas, &mut painted);
+        let frame = CameraFrame {
+            t: state.t,
+            width: w as u32,
+            height: h as u32,
+            rgb: self.with_sensor_noise(&canvas.rgb),
+        };
+        // Erase what was painted: the canvas is the static scene again.
+        for &[u0, u1, v0, v1] in &painted {
+            for v in v0..=v1 {
+                let row = (v * w + u0) * 3..(v * w + u1 + 1) * 3;
+                canvas.rgb[row.clone()].copy_from_slice(&self.background[row]);
+            }
+        }
+        self.canvas = canvas.rgb;
+        self.painted = painted;
         (frame, drawn_ball, drawn_robots)
     }
 
-    fn paint_robot(&self, frame: &mut CameraFrame, robot: &RobotState) {
+    fn paint_robot(
+        &self,
+        frame: &mut CameraFrame,
+        robot: &RobotState,
+        painted: &mut Vec<[usize; 4]>,
+    ) {
         let pose = robot.pose;
         let (hx, hy) = (robot.frame.length() / 2.0, robot.frame.width() / 2.0);
         let ahead = unit(pose.heading);
@@ -202,28 +231,29 @@ impl Renderer {
             let (x, y) = (d.dot(&ahead).abs() - hx, d.dot(&left).abs() - hy);
             x.max(y)
         };
-        self.paint(frame, c, hx.hypot(hy), top, self.palette.robot_top);
+        painted.extend(self.paint(frame, c, hx.hypot(hy), top, self.palette.robot_top));
         let team = match robot.id.team {
             TeamColor::Blue => self.palette.blue,
             TeamColor::Yellow => self.palette.yellow,
         };
         let tr = self.markers.team_circle_diameter / 2.0;
-        self.paint(frame, c, tr, move |p| (p - c).norm() - tr, team);
+        painted.extend(self.paint(frame, c, tr, move |p| (p - c).norm() - tr, team));
         if self.patches_on_both_teams || robot.id.team == TeamColor::Blue {
             let patch = c + ahead * self.markers.patch_offset;
             let pr = self.markers.patch_diameter / 2.0;
-            self.paint(
+            painted.extend(self.paint(
                 frame,
                 patch,
                 pr,
                 move |p| (p - patch).norm() - pr,
                 self.palette.pink,
-            );
+            ));
         }
     }
 
     /// Paints the shape whose signed distance (mm, negative inside) is `distance`, within
-    /// `radius` of `centre`, blending over a pixel's width at the edge.
+    /// `radius` of `centre`, blending over a pixel's width at the edge; returns the
+    /// rectangle of pixels it may have changed.
     fn paint(
         &self,
         frame: &mut CameraFrame,
@@ -231,13 +261,11 @@ impl Renderer {
         radius: f64,
         distance: impl Fn(Vec2) -> f64,
         colour: [u8; 3],
-    ) {
+    ) -> Option<[usize; 4]> {
         let (w, h) = (frame.width as i64, frame.height as i64);
         let cal = &self.calibration;
         let scale = cal.scale_at(centre).max(1e-6);
-        let Some(c) = cal.field_to_pixel(centre) else {
-            return;
-        };
+        let c = cal.field_to_pixel(centre)?;
         // The shape lies within `radius` of its centre: that circle's pixel extent, with a
         // pixel to spare for the soft edge and the lens.
         let reach = (radius * scale * 1.05 + 1.5).ceil() as i64;
@@ -263,9 +291,10 @@ impl Renderer {
                 }
             }
         }
+        (u0 <= u1 && v0 <= v1).then_some([u0 as usize, u1 as usize, v0 as usize, v1 as usize])
     }
 
-    fn paint_specks(&mut self, frame: &mut CameraFrame) {
+    fn paint_specks(&mut self, frame: &mut CameraFrame, painted: &mut Vec<[usize; 4]>) {
         let (w, h) = (frame.width as usize, frame.height as usize);
         let count = Poisson::new(self.noise.specks_per_frame.max(1e-9))
             .map(|p| p.sample(&mut self.rng) as usize)
@@ -288,6 +317,7 @@ impl Renderer {
                 self.rng.random_range(1..=2usize),
             );
             let (u0, v0) = (self.rng.random_range(0..w), self.rng.random_range(0..h));
+            painted.push([u0, (u0 + sw).min(w) - 1, v0, (v0 + sh).min(h) - 1]);
             for v in v0..(v0 + sh).min(h) {
                 for u in u0..(u0 + sw).min(w) {
                     let i = v * w + u;
@@ -300,16 +330,21 @@ impl Renderer {
         }
     }
 
-    fn add_sensor_noise(&mut self, frame: &mut CameraFrame) {
-        let n = frame.rgb.len();
+    /// `image` with the sensor noise added: one pass that reads the image and a slice of
+    /// the noise texture from a random offset, and writes the frame.
+    fn with_sensor_noise(&mut self, image: &[u8]) -> Vec<u8> {
+        let n = image.len();
         let offset = self.rng.random_range(0..=(self.noise_texture.len() - n));
-        for (px, noise) in frame
-            .rgb
-            .iter_mut()
-            .zip(&self.noise_texture[offset..offset + n])
-        {
-            *px = px.saturating_add_signed(*noise);
-        }
+        let mut out = Vec::with_capacity(n);
+        // Saturating u8 + i8 as a signed saturating add around 128, which vectorises:
+        // clamp(p + z, 0, 255) = clamp((p - 128) + z, -128, 127) + 128.
+        out.extend(
+            image
+                .iter()
+                .zip(&self.noise_texture[offset..offset + n])
+                .map(|(&p, &z)| (((p ^ 0x80) as i8).saturating_add(z) as u8) ^ 0x80),
+        );
+        out
     }
 
     /// A fresh generator state, for a renderer that must replay.
@@ -365,5 +400,49 @@ fn scene_colour(profile: &Profile, palette: &Palette, p: Vec2) -> [u8; 3] {
         palette.lines
     } else {
         palette.field
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use field::FieldProfile;
+
+    #[test]
+    fn frames_are_the_static_scene_painted_and_noised_with_nothing_left_behind() {
+        let profile = FieldProfile::Robocup97.profile();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut renderer =
+            Renderer::new(&profile, Calibration::default(), CameraNoise::default(), 9);
+        for k in 0..5 {
+            let state = crate::scenes::random_scene(&profile, &mut rng, k as f64 / 30.0);
+            let mut reference_rng = renderer.rng.clone();
+            let frame = renderer.render(&state).0;
+            assert!(renderer.canvas == renderer.background, "frame {k}");
+            // The plain way: paint on a fresh copy of the scene, add the noise in place.
+            let mut plain = CameraFrame {
+                rgb: renderer.background.clone(),
+                ..frame.clone()
+            };
+            let mut sink = Vec::new();
+            for robot in &state.robots {
+                renderer.paint_robot(&mut plain, robot, &mut sink);
+            }
+            let (ball, r) = (state.ball.position, renderer.ball_radius);
+            let colour = renderer.palette.ball;
+            renderer.paint(&mut plain, ball, r, |p| (p - ball).norm() - r, colour);
+            std::mem::swap(&mut renderer.rng, &mut reference_rng);
+            renderer.paint_specks(&mut plain, &mut sink);
+            let n = plain.rgb.len();
+            let offset = renderer
+                .rng
+                .random_range(0..=(renderer.noise_texture.len() - n));
+            for (px, z) in plain.rgb.iter_mut().zip(&renderer.noise_texture[offset..]) {
+                *px = px.saturating_add_signed(*z);
+            }
+            std::mem::swap(&mut renderer.rng, &mut reference_rng);
+            assert!(plain == frame, "frame {k}");
+            assert!(frame.rgb != renderer.background);
+        }
     }
 }

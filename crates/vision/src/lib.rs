@@ -13,16 +13,20 @@
 //! - [`config`]: the TOML configuration (camera, colours, sizes) with defaults that match
 //!   the default camera.
 //! - [`calibrate`]: colour calibration: suggests YUV boxes from an image and marked points.
+//! - [`image_file`]: frames from files: JPEG, PNG, BMP, PPM, and raw camera frames (UYVY,
+//!   YUYV, RGB24, BGR24, Bayer).
 
 pub mod assemble;
 pub mod calibrate;
 pub mod color;
 pub mod config;
+pub mod image_file;
 pub mod segment;
 
 pub use assemble::{BallSighting, RobotSighting, Sightings};
 pub use color::{ColorClass, ColorTable, YuvBox};
 pub use config::{ConfigError, VisionConfig};
+pub use image_file::{ImageFileError, PixelFormat, RawFormat};
 
 use field::CameraFrame;
 

@@ -66,8 +66,9 @@ impl Segmenter {
             // Classify the row once, then run-length encode the codes.
             let mut codes = std::mem::take(&mut self.codes);
             codes.resize(w, 0);
-            table.classify_row(row, &mut codes);
-            let mut u = 0;
+            let any = table.classify_row(row, &mut codes);
+            // A row of no colour at all (most rows) has no runs.
+            let mut u = if any { 0 } else { w };
             while u < w {
                 // Most of a row is no colour at all: skip it eight pixels at a time.
                 while let Some(word) = codes.get(u..u + 8) {
