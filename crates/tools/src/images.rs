@@ -1,6 +1,6 @@
 //! Images for the vision pipeline (`robosoccer vision`): rendering test frames to PNG with
-//! their truth, detecting the objects in PNG images, and drawing what was found over an
-//! image.
+//! their truth, detecting the objects in images (JPEG, PNG, BMP, PPM, raw camera frames;
+//! `vision::image_file` reads them), and drawing what was found over an image.
 
 use field::{CameraFrame, FieldProfile, RobotFrame};
 use rand::SeedableRng;
@@ -8,6 +8,7 @@ use serde::Serialize;
 use sim::{CameraNoise, Renderer};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use vision::image_file::{self, RawFormat};
 use vision::{Sightings, Vision, VisionConfig};
 
 #[derive(Debug, thiserror::Error)]
@@ -20,34 +21,20 @@ pub enum ImageError {
     Frame { path: String, reason: String },
 }
 
-/// Reads a PNG (or any image the `image` crate reads) as an RGB frame.
-pub fn read_frame(path: &Path) -> Result<CameraFrame, ImageError> {
-    let name = path.display().to_string();
-    let image = image::open(path).map_err(|e| ImageError::Read {
-        path: name,
-        reason: e.to_string(),
-    })?;
-    let rgb = image.to_rgb8();
-    Ok(CameraFrame {
-        t: 0.0,
-        width: rgb.width(),
-        height: rgb.height(),
-        rgb: rgb.into_raw(),
+/// Reads an image file (JPEG, PNG, BMP, PPM) or, with `raw`, a raw camera frame as an RGB
+/// frame.
+pub fn read_frame(path: &Path, raw: Option<RawFormat>) -> Result<CameraFrame, ImageError> {
+    image_file::read_frame(path, raw).map_err(|e| ImageError::Read {
+        path: e.path,
+        reason: e.problem,
     })
 }
 
-/// Writes an RGB frame as PNG.
+/// Writes an RGB frame as an image file, its format chosen by the extension.
 pub fn write_frame(path: &Path, frame: &CameraFrame) -> Result<(), ImageError> {
-    image::save_buffer(
-        path,
-        &frame.rgb,
-        frame.width,
-        frame.height,
-        image::ExtendedColorType::Rgb8,
-    )
-    .map_err(|e| ImageError::Write {
-        path: path.display().to_string(),
-        reason: e.to_string(),
+    image_file::write_frame(path, frame).map_err(|e| ImageError::Write {
+        path: e.path,
+        reason: e.problem,
     })
 }
 
@@ -150,9 +137,13 @@ pub struct Detected {
     pub time_ms: f64,
 }
 
-/// Detects the objects in the image at `path`.
-pub fn detect(vision: &mut Vision, path: &Path) -> Result<(CameraFrame, Detected), ImageError> {
-    let frame = read_frame(path)?;
+/// Detects the objects in the image at `path` (a raw camera frame with `raw`).
+pub fn detect(
+    vision: &mut Vision,
+    path: &Path,
+    raw: Option<RawFormat>,
+) -> Result<(CameraFrame, Detected), ImageError> {
+    let frame = read_frame(path, raw)?;
     let started = Instant::now();
     let sightings = vision.process(&frame).map_err(|e| ImageError::Frame {
         path: path.display().to_string(),
@@ -247,7 +238,7 @@ pub fn calibrate(pairs: &[(PathBuf, PathBuf)], margin: f64) -> Result<VisionConf
         (a, b) => a.or(b),
     };
     for (image, truth) in pairs {
-        let frame = read_frame(image)?;
+        let frame = read_frame(image, None)?;
         let text = std::fs::read_to_string(truth).map_err(|e| ImageError::Read {
             path: truth.display().to_string(),
             reason: e.to_string(),

@@ -7,6 +7,7 @@ use clap::Subcommand;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use tools::images;
+use vision::image_file::RawFormat;
 
 #[derive(Subcommand)]
 pub enum VisionCommand {
@@ -33,9 +34,16 @@ pub enum VisionCommand {
     },
     /// Detect the robots and the ball in images.
     Detect {
-        /// Images (PNG) of the configured camera's size.
+        /// Images (JPEG, PNG, BMP, PPM; raw frames with --raw) of the configured camera's
+        /// size.
         #[arg(required = true)]
         images: Vec<PathBuf>,
+        /// The images are raw camera frames of this size, e.g. 780x580.
+        #[arg(long, value_name = "WIDTHxHEIGHT")]
+        raw: Option<String>,
+        /// The raw frames' pixels: uyvy, yuyv, rgb24, bgr24, or bayer-rggb/bggr/grbg/gbrg.
+        #[arg(long, value_name = "NAME", default_value = "uyvy", requires = "raw")]
+        pixel_format: String,
         /// Vision configuration (TOML); any section alone, the rest defaults.
         #[arg(long)]
         config: Option<PathBuf>,
@@ -72,15 +80,24 @@ pub fn run(command: VisionCommand) -> ExitCode {
         }
         VisionCommand::Detect {
             images,
+            raw,
+            pixel_format,
             config,
             json,
             overlay,
-        } => detect(&images, config.as_deref(), json, overlay.as_deref()),
+        } => {
+            let raw = match raw.map(|size| RawFormat::parse(&size, &pixel_format)).transpose() {
+                Ok(raw) => raw,
+                Err(e) => return fail(format!("--raw: {e}"), 2),
+            };
+            detect(&images, raw, config.as_deref(), json, overlay.as_deref())
+        }
     }
 }
 
 fn detect(
     images: &[PathBuf],
+    raw: Option<RawFormat>,
     config: Option<&Path>,
     json: bool,
     overlay: Option<&Path>,
@@ -95,7 +112,7 @@ fn detect(
     let mut vision = vision::Vision::new(config);
     let mut failed = 0;
     for (n, image) in images.iter().enumerate() {
-        match images::detect(&mut vision, image) {
+        match images::detect(&mut vision, image, raw) {
             Ok((frame, detected)) => {
                 if json {
                     println!("{}", serde_json::to_string(&detected).unwrap_or_default());
