@@ -59,7 +59,7 @@ impl PixelFormat {
     pub fn frame_bytes(self, width: u32, height: u32) -> Option<usize> {
         let pixels = (width as usize).checked_mul(height as usize)?;
         match self {
-            PixelFormat::Uyvy | PixelFormat::Yuyv if width % 2 != 0 => None,
+            PixelFormat::Uyvy | PixelFormat::Yuyv if !width.is_multiple_of(2) => None,
             PixelFormat::Uyvy | PixelFormat::Yuyv => pixels.checked_mul(2),
             PixelFormat::Rgb24 | PixelFormat::Bgr24 => pixels.checked_mul(3),
             PixelFormat::Bayer(_) => Some(pixels),
@@ -288,10 +288,9 @@ fn demosaic(raw: &[u8], w: usize, h: usize, pattern: BayerPattern, rgb: &mut [u8
             for c in 0..3 {
                 out[c] = if c == own {
                     raw[v * w + u]
-                } else if n[c] > 0 {
-                    ((sum[c] + n[c] / 2) / n[c]) as u8
                 } else {
-                    0
+                    // The mean of the neighbours that carry this colour, rounded.
+                    (sum[c] + n[c] / 2).checked_div(n[c]).map_or(0, |m| m as u8)
                 };
             }
         }

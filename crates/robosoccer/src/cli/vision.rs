@@ -86,7 +86,10 @@ pub fn run(command: VisionCommand) -> ExitCode {
             json,
             overlay,
         } => {
-            let raw = match raw.map(|size| RawFormat::parse(&size, &pixel_format)).transpose() {
+            let raw = match raw
+                .map(|size| RawFormat::parse(&size, &pixel_format))
+                .transpose()
+            {
                 Ok(raw) => raw,
                 Err(e) => return fail(format!("--raw: {e}"), 2),
             };
