@@ -11,7 +11,7 @@
 //! - [`log`]: our matches written as SSL log files (`robosoccer match --log`).
 //! - [`log_tools`]: SSL log files read back: info, dump, publish again (`robosoccer log`).
 //!
-//! The next league's bridge (VSS: FIRASim, VSSReferee) lives beside this one, in
+//! The next league's bridge (VSS: FIRASim, VSSReferee) belongs beside this one, in
 //! `crates/vss-bridge`.
 
 pub mod log;
