@@ -30,6 +30,11 @@ impl Confirmation {
         self.candidates.clear();
     }
 
+    /// Whether no chain is being followed.
+    pub fn is_empty(&self) -> bool {
+        self.candidates.is_empty()
+    }
+
     /// Extends the chains with this frame's `sightings`: a sighting within `tolerance`
     /// of where a chain's motion leads continues it (a chain of one sighting, whose motion
     /// is unknown, reaches as far as `max_speed` allows); any other starts a chain; chains

@@ -172,6 +172,9 @@ pub struct Tracker {
     scratch: Scratch,
     /// Keep the patch headings of the opponents too.
     all_headings: bool,
+    /// With [`TrackerConfig::use_ids`]: robot numbers read that no track has yet, each
+    /// looked for on a consistent course before it becomes a robot of the model.
+    newcomers: std::collections::BTreeMap<RobotId, Confirmation>,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -203,6 +206,7 @@ impl Tracker {
             t: 0.0,
             scratch: Scratch::default(),
             all_headings: false,
+            newcomers: std::collections::BTreeMap::new(),
         }
     }
 
@@ -224,6 +228,7 @@ impl Tracker {
             })
             .collect();
         self.ball.reset(t, ball);
+        self.newcomers.clear();
     }
 
     /// Takes one frame of detections and returns the updated world model.
@@ -384,9 +389,81 @@ impl Tracker {
             track.search.clear();
         }
         if config.association.filtered() {
-            self.find_lost_robots(&tracks[..], &points[..], &matches, t);
+            self.find_lost_robots(&tracks[..], &points[..], &ids, &matches, t);
+        }
+        if config.use_ids {
+            self.welcome_newcomers(team, &points[..], &headings[..], &ids, &matches, t);
         }
         self.scratch = scratch;
+    }
+
+    /// With the robot numbers read (SSL vision), a number no track has is a robot that
+    /// came into view (or was not there in the first frames): once it is seen on a
+    /// consistent course for `robot_confirm_frames` frames (a spurious pattern is not),
+    /// it is tracked from there.
+    fn welcome_newcomers(
+        &mut self,
+        team: TeamColor,
+        points: &[Vec2],
+        headings: &[Option<f64>],
+        ids: &[Option<u8>],
+        matches: &[Option<usize>],
+        t: f64,
+    ) {
+        let config = self.config;
+        let noise = config.motion_noise();
+        let period = self.frame_period;
+        let mut sightings: std::collections::BTreeMap<RobotId, Vec<Vec2>> =
+            std::collections::BTreeMap::new();
+        for (j, id) in ids.iter().enumerate() {
+            let Some(number) = *id else { continue };
+            let id = RobotId::new(team, number);
+            if matches.contains(&Some(j)) || self.robots.iter().any(|r| r.id == id) {
+                continue;
+            }
+            sightings.entry(id).or_default().push(points[j]);
+        }
+        for id in sightings.keys() {
+            self.newcomers.entry(*id).or_default();
+        }
+        let mut arrived = Vec::new();
+        for (id, search) in self.newcomers.iter_mut().filter(|(id, _)| id.team == team) {
+            let seen = sightings.get(id).map(Vec::as_slice).unwrap_or(&[]);
+            let found = search.feed(
+                seen.iter().copied(),
+                t,
+                config.robot_top_speed + config.robot_confirm_tolerance / period,
+                config.robot_confirm_tolerance,
+                config.robot_confirm_frames,
+            );
+            if let Some(found) = found.first() {
+                arrived.push((*id, *found));
+            }
+        }
+        for (id, found) in arrived {
+            self.newcomers.remove(&id);
+            let heading = (self.all_headings || id.team == self.team)
+                .then(|| {
+                    points
+                        .iter()
+                        .zip(ids)
+                        .position(|(p, i)| *i == Some(id.number) && *p == found.position)
+                        .and_then(|j| headings[j])
+                })
+                .flatten();
+            self.robots.push(RobotTrack {
+                id,
+                position: found.position,
+                heading,
+                velocity: found.velocity,
+                last_seen: t,
+                filter: RobotFilter::moving(found.position, found.velocity, t, &noise),
+                search: Confirmation::default(),
+                held_back: None,
+            });
+        }
+        self.newcomers
+            .retain(|id, search| id.team != team || !search.is_empty());
     }
 
     /// A robot unseen for more than `robot_lost_frames` is looked for among the
@@ -397,6 +474,7 @@ impl Tracker {
         &mut self,
         tracks: &[usize],
         points: &[Vec2],
+        ids: &[Option<u8>],
         matches: &[Option<usize>],
         t: f64,
     ) {
@@ -419,11 +497,19 @@ impl Tracker {
             }
             let reach = config.max_displacement * unseen;
             let last = track.position;
+            let number = track.id.number;
+            // A number read off a detection says whose it is: another robot's is no
+            // sighting of this one.
             let near = points
                 .iter()
                 .zip(&taken)
-                .filter(|(p, taken)| !**taken && (**p - last).norm() <= reach)
-                .map(|(p, _)| *p);
+                .enumerate()
+                .filter(|(j, (p, taken))| {
+                    !**taken
+                        && (**p - last).norm() <= reach
+                        && ids.get(*j).copied().flatten().is_none_or(|id| id == number)
+                })
+                .map(|(_, (p, _))| *p);
             for found in track.search.feed(
                 near,
                 t,

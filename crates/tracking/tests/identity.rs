@@ -193,3 +193,54 @@ fn robot_numbers_read_by_the_vision_are_believed_when_asked_for() {
     );
     assert!((run(false) - a).norm() < 1.0, "without, {:?}", run(false));
 }
+
+/// With `use_ids`, a robot whose number was not among the start positions (it came into
+/// view later, or the first frames missed it) becomes a robot of the model once its number
+/// has been read on a consistent course; a number read once, somewhere new each time
+/// (a spurious pattern), does not.
+#[test]
+fn a_numbered_robot_not_in_the_start_positions_is_tracked_once_confirmed() {
+    let profile = FieldProfile::SslB.profile();
+    let config = TrackerConfig {
+        use_ids: true,
+        ..TrackerConfig::for_profile(&profile)
+    };
+    let mut tracker = Tracker::new(TeamColor::Blue, &profile, config);
+    tracker.reset(0.0, &[], None);
+    let detection = |team, id, x: f64| field::RobotDetection {
+        team,
+        x,
+        y: 200.0,
+        orientation_rad: Some(0.5),
+        id: Some(id),
+    };
+    let mut model = None;
+    for k in 1..=6 {
+        let t = k as f64 / 60.0;
+        let frame = field::DetectionFrame {
+            t,
+            balls: Vec::new(),
+            robots: vec![
+                // Our robot 4 driving along +x at 1 m/s; an opponent standing still.
+                detection(TeamColor::Blue, 4, -1000.0 + 1000.0 * t),
+                detection(TeamColor::Yellow, 2, 1500.0),
+                // A spurious number 9, somewhere new every frame.
+                detection(TeamColor::Blue, 9, -3000.0 + 800.0 * k as f64),
+            ],
+        };
+        model = Some(tracker.update(&frame, 1.0));
+    }
+    let model = model.unwrap_or_else(|| panic!("no frames"));
+    let four = model
+        .robot(4)
+        .unwrap_or_else(|| panic!("robot 4 not tracked"));
+    assert!(
+        (four.position.x - (-900.0)).abs() < 5.0,
+        "{:?}",
+        four.position
+    );
+    assert_eq!(four.heading, Some(0.5));
+    assert_eq!(model.ours.len(), 1, "{:?}", model.ours);
+    assert_eq!(model.opponents.len(), 1);
+    assert_eq!(model.opponents[0].id, RobotId::new(TeamColor::Yellow, 2));
+}
