@@ -139,8 +139,8 @@ pub fn play(
     let mut situation = Situation::default();
     let mut halted = false;
     let mut keep_away = false;
-    // Cameras: as many as the geometry has calibrations (one until it says).
-    let mut merger = ssl::merge::CameraMerger::new(1);
+    // Cameras: learnt from the stream (grSim's geometry lists one calibration a packet).
+    let mut merger = ssl::merge::CameraMerger::new(0);
     loop {
         // The referee first: sides, score, and whether to stop.
         if let Some(socket) = &referee {
@@ -207,9 +207,6 @@ pub fn play(
                     }
                 }
             }
-        }
-        if let Some(g) = &packet.geometry {
-            merger.set_cameras(g.calib.len());
         }
         let Some(d) = packet.detection.and_then(|d| merger.push(d)) else {
             continue;
