@@ -28,6 +28,7 @@ pub use detection::{BallDetection, DetectionFrame, RobotDetection};
 pub use geometry::{normalize_angle, Pose, Vec2};
 pub use ids::{RobotId, TeamColor};
 pub use profile::{
-    Boundary, Field, FieldProfile, Markers, Profile, RobotFrame, RobotModel, Rules, UnknownProfile,
+    Boundary, Field, FieldProfile, Frames, Markers, Profile, RobotFrame, RobotModel, Rules,
+    UnknownProfile,
 };
 pub use state::{BallState, RobotState, WorldState};

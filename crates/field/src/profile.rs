@@ -3,8 +3,11 @@
 //! A [`Profile`] bundles the field geometry, the robot model, the markers the camera sees
 //! and the match rules. Code reads these values from a profile, never from literals; the
 //! numbers are those of `shared/spec/world.md` (the RoboCup-97 table and the CMUnited-97
-//! robots, plus today's SSL divisions B and A).
+//! robots, plus today's SSL divisions B and A) and of IEEE Very Small Size Soccer
+//! (`shared/vss-protocol/README.md`: the fields FIRASim plays on, its 75 mm robots and
+//! its golf ball).
 
+use crate::camera::Calibration;
 use crate::geometry::{Pose, Vec2};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -22,26 +25,36 @@ pub enum FieldProfile {
     /// SSL division A: 12 x 9 m, no walls on the field line.
     #[serde(rename = "ssl-a")]
     SslA,
+    /// VSS 3 a side (FIRASim's "Division B"): 1500 x 1300 mm, walled, 75 mm robots.
+    #[serde(rename = "vss-3v3")]
+    Vss3v3,
+    /// VSS 5 a side (FIRASim's "Division A"): 2200 x 1800 mm, walled, 75 mm robots.
+    #[serde(rename = "vss-5v5")]
+    Vss5v5,
 }
 
 /// A profile name that is none of [`FieldProfile::NAMES`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown field profile '{0}' (valid: robocup97, ssl-b, ssl-a)")]
+#[error("unknown field profile '{0}' (valid: robocup97, ssl-b, ssl-a, vss-3v3, vss-5v5)")]
 pub struct UnknownProfile(pub String);
 
 impl FieldProfile {
-    pub const ALL: [FieldProfile; 3] = [
+    pub const ALL: [FieldProfile; 5] = [
         FieldProfile::Robocup97,
         FieldProfile::SslB,
         FieldProfile::SslA,
+        FieldProfile::Vss3v3,
+        FieldProfile::Vss5v5,
     ];
-    pub const NAMES: [&'static str; 3] = ["robocup97", "ssl-b", "ssl-a"];
+    pub const NAMES: [&'static str; 5] = ["robocup97", "ssl-b", "ssl-a", "vss-3v3", "vss-5v5"];
 
     pub fn name(self) -> &'static str {
         match self {
             FieldProfile::Robocup97 => "robocup97",
             FieldProfile::SslB => "ssl-b",
             FieldProfile::SslA => "ssl-a",
+            FieldProfile::Vss3v3 => "vss-3v3",
+            FieldProfile::Vss5v5 => "vss-5v5",
         }
     }
 
@@ -137,6 +150,8 @@ pub enum RobotFrame {
     Elongated,
     /// 120 mm long x 150 mm wide.
     Wide,
+    /// 75 x 75 mm: the VSS robot (at most a 75 mm cube), goalkeeper included.
+    Cube,
 }
 
 impl RobotFrame {
@@ -146,6 +161,7 @@ impl RobotFrame {
             RobotFrame::Base => 120.0,
             RobotFrame::Elongated => 180.0,
             RobotFrame::Wide => 120.0,
+            RobotFrame::Cube => 75.0,
         }
     }
 
@@ -155,6 +171,7 @@ impl RobotFrame {
             RobotFrame::Base => 120.0,
             RobotFrame::Elongated => 100.0,
             RobotFrame::Wide => 150.0,
+            RobotFrame::Cube => 75.0,
         }
     }
 
@@ -164,11 +181,23 @@ impl RobotFrame {
     }
 }
 
-/// The CMUnited-97 differential-drive robot.
+/// Which frames the robots of a profile are built on.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Frames {
+    /// Every field player's frame.
+    pub player: RobotFrame,
+    /// The goalkeeper's (robot 0 of a team that plays one).
+    pub goalkeeper: RobotFrame,
+}
+
+/// A differential-drive robot: the CMUnited-97 one, or the VSS one.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RobotModel {
     /// Distance between the two wheels, mm.
     pub wheel_base: f64,
+    /// Wheel radius, mm, where the robot is known to that detail (the VSS robot: wheel
+    /// speeds on its wire are in rad/s); `None` for the CMUnited-97 robots.
+    pub wheel_radius: Option<f64>,
     /// Top wheel speed, mm/s (from the paper's 30 mm-per-frame association bound).
     pub top_speed: f64,
     /// Bound on each wheel speed controller's acceleration, mm/s^2.
@@ -256,22 +285,55 @@ pub struct Profile {
     pub robots_per_team: usize,
     /// The camera's frame rate, frames per second.
     pub camera_rate: f64,
+    pub frames: Frames,
+    /// The one overhead camera that sees this field whole (image size and calibration);
+    /// `None` where one camera cannot resolve the markers (the SSL fields, which real
+    /// SSL sees with several cameras): camera perception is not offered there.
+    pub camera: Option<Calibration>,
 }
 
 impl Profile {
     pub fn of(name: FieldProfile) -> Profile {
-        let robot = RobotModel {
+        let cmunited_robot = RobotModel {
             wheel_base: 94.0,
+            wheel_radius: None,
             top_speed: 900.0,
             wheel_acceleration: 2500.0,
             mass: 0.68,
             traction: 0.8,
             command_timeout: 0.5,
         };
-        let markers = Markers {
+        // FIRASim's robot: a 75 mm cube with 20 mm wheels on the body's sides, 1 kg. Its
+        // speed is VSS's (about 1.5 m/s), kept under the association bound of 30 mm a
+        // frame at the VSS camera's rate.
+        let vss_robot = RobotModel {
+            wheel_base: 75.0,
+            wheel_radius: Some(20.0),
+            top_speed: 1500.0,
+            wheel_acceleration: 5000.0,
+            mass: 1.0,
+            traction: 0.8,
+            command_timeout: 0.5,
+        };
+        let cmunited_frames = Frames {
+            player: RobotFrame::Base,
+            goalkeeper: RobotFrame::Elongated,
+        };
+        let vss_frames = Frames {
+            player: RobotFrame::Cube,
+            goalkeeper: RobotFrame::Cube,
+        };
+        let cmunited_markers = Markers {
             team_circle_diameter: 50.0,
             patch_diameter: 30.0,
             patch_offset: 45.0,
+        };
+        // The same scheme shrunk onto a 75 mm top: the patch touches the team circle's
+        // edge and ends at the robot's front.
+        let vss_markers = Markers {
+            team_circle_diameter: 34.0,
+            patch_diameter: 20.0,
+            patch_offset: 27.0,
         };
         let rules = Rules {
             half_duration: 300.0,
@@ -279,62 +341,129 @@ impl Profile {
             stuck_ball_distance: 50.0,
             stuck_ball_time: 10.0,
         };
-        let golf_ball = |diameter| BallSpec {
+        // VSSReferee: halves of 300 s, a ball that hardly moves for 5 s is restarted.
+        let vss_rules = Rules {
+            stuck_ball_time: 5.0,
+            ..rules
+        };
+        let golf_ball = |diameter, mass| BallSpec {
             diameter,
-            mass: 0.046,
+            mass,
             rolling_deceleration: 350.0,
             sliding_deceleration: 1500.0,
             rolling_fraction: 5.0 / 7.0,
             wall_restitution: 0.7,
             robot_restitution: 0.5,
         };
-        let (field, ball, robots_per_team) = match name {
-            FieldProfile::Robocup97 => (
-                Field {
-                    length: 2740.0,
-                    width: 1525.0,
-                    goal_width: 500.0,
-                    goal_depth: 180.0,
-                    boundary: Boundary::Walls { corner: 30.0 },
-                    center_circle_radius: 250.0,
-                    line_width: 10.0,
-                    goal_area_depth: 150.0,
-                    goal_area_width: 800.0,
-                },
-                golf_ball(42.7),
-                5,
-            ),
-            FieldProfile::SslB => (
-                Field {
-                    length: 9000.0,
-                    width: 6000.0,
-                    goal_width: 1000.0,
-                    goal_depth: 180.0,
-                    boundary: Boundary::RunOff { margin: 300.0 },
-                    center_circle_radius: 500.0,
-                    line_width: 10.0,
-                    goal_area_depth: 1000.0,
-                    goal_area_width: 2000.0,
-                },
-                golf_ball(43.0),
-                6,
-            ),
-            FieldProfile::SslA => (
-                Field {
-                    length: 12000.0,
-                    width: 9000.0,
-                    goal_width: 1800.0,
-                    goal_depth: 180.0,
-                    boundary: Boundary::RunOff { margin: 300.0 },
-                    center_circle_radius: 500.0,
-                    line_width: 10.0,
-                    goal_area_depth: 1800.0,
-                    goal_area_width: 3600.0,
-                },
-                golf_ball(43.0),
-                11,
-            ),
+        let cmunited = (
+            cmunited_robot,
+            cmunited_frames,
+            cmunited_markers,
+            rules,
+            30.0,
+        );
+        // FIRASim steps 16 ms at a time and sends one frame a step.
+        let vss = (vss_robot, vss_frames, vss_markers, vss_rules, 62.5);
+        // An overhead camera of 640 x 480 px centred on the field at `px_per_mm`.
+        let camera = |px_per_mm: f64| {
+            Some(Calibration {
+                homography: [px_per_mm, 0.0, 320.0, 0.0, -px_per_mm, 240.0, 0.0, 0.0, 1.0],
+                ..Calibration::default()
+            })
         };
+        let (field, ball, robots_per_team, (robot, frames, markers, rules, camera_rate), camera) =
+            match name {
+                FieldProfile::Robocup97 => (
+                    Field {
+                        length: 2740.0,
+                        width: 1525.0,
+                        goal_width: 500.0,
+                        goal_depth: 180.0,
+                        boundary: Boundary::Walls { corner: 30.0 },
+                        center_circle_radius: 250.0,
+                        line_width: 10.0,
+                        goal_area_depth: 150.0,
+                        goal_area_width: 800.0,
+                    },
+                    golf_ball(42.7, 0.046),
+                    5,
+                    cmunited,
+                    Some(Calibration::default()),
+                ),
+                FieldProfile::SslB => (
+                    Field {
+                        length: 9000.0,
+                        width: 6000.0,
+                        goal_width: 1000.0,
+                        goal_depth: 180.0,
+                        boundary: Boundary::RunOff { margin: 300.0 },
+                        center_circle_radius: 500.0,
+                        line_width: 10.0,
+                        goal_area_depth: 1000.0,
+                        goal_area_width: 2000.0,
+                    },
+                    golf_ball(43.0, 0.046),
+                    6,
+                    cmunited,
+                    None,
+                ),
+                FieldProfile::SslA => (
+                    Field {
+                        length: 12000.0,
+                        width: 9000.0,
+                        goal_width: 1800.0,
+                        goal_depth: 180.0,
+                        boundary: Boundary::RunOff { margin: 300.0 },
+                        center_circle_radius: 500.0,
+                        line_width: 10.0,
+                        goal_area_depth: 1800.0,
+                        goal_area_width: 3600.0,
+                    },
+                    golf_ball(43.0, 0.046),
+                    11,
+                    cmunited,
+                    None,
+                ),
+                // VSS fields are walled all round with 70 mm corner triangles (the VSS
+                // rules; FIRASim's corner walls come close); the goal area is FIRASim's
+                // penalty area.
+                FieldProfile::Vss3v3 => (
+                    Field {
+                        length: 1500.0,
+                        width: 1300.0,
+                        goal_width: 400.0,
+                        goal_depth: 100.0,
+                        boundary: Boundary::Walls { corner: 70.0 },
+                        center_circle_radius: 200.0,
+                        line_width: 3.0,
+                        goal_area_depth: 150.0,
+                        goal_area_width: 700.0,
+                    },
+                    golf_ball(43.0, 0.043),
+                    3,
+                    vss,
+                    // 1700 x 1300 mm with the goals: 578 x 442 px.
+                    camera(0.34),
+                ),
+                FieldProfile::Vss5v5 => (
+                    Field {
+                        length: 2200.0,
+                        width: 1800.0,
+                        goal_width: 400.0,
+                        goal_depth: 150.0,
+                        boundary: Boundary::Walls { corner: 70.0 },
+                        center_circle_radius: 250.0,
+                        line_width: 3.0,
+                        goal_area_depth: 150.0,
+                        goal_area_width: 500.0,
+                    },
+                    golf_ball(43.0, 0.043),
+                    5,
+                    vss,
+                    // 2500 x 1800 mm with the goals: 600 x 432 px.
+                    camera(0.24),
+                ),
+            };
         Profile {
             name,
             field,
@@ -343,7 +472,9 @@ impl Profile {
             markers,
             rules,
             robots_per_team,
-            camera_rate: 30.0,
+            camera_rate,
+            frames,
+            camera,
         }
     }
 
@@ -358,19 +489,19 @@ impl Profile {
     /// centre circle, spread across the field.
     pub fn default_kickoff_positions(&self, count: usize, kicking: bool) -> Vec<Pose> {
         let f = &self.field;
-        let margin = RobotFrame::Elongated.bounding_radius() + 20.0;
+        let margin = self.frames.goalkeeper.bounding_radius() + 20.0;
         let mut poses = Vec::with_capacity(count);
         if count == 0 {
             return poses;
         }
         poses.push(Pose::new(
-            -f.half_length() + RobotFrame::Elongated.width(),
+            -f.half_length() + self.frames.goalkeeper.width(),
             0.0,
             std::f64::consts::FRAC_PI_2,
         ));
         let mut others = count - 1;
         if kicking && others > 0 {
-            let behind = self.ball.radius() + RobotFrame::Base.length() / 2.0 + 15.0;
+            let behind = self.ball.radius() + self.frames.player.length() / 2.0 + 15.0;
             poses.push(Pose::new(-behind, 0.0, 0.0));
             others -= 1;
         }
@@ -411,7 +542,9 @@ mod tests {
             assert_eq!(p.name().parse::<FieldProfile>(), Ok(p));
         }
         let err = "mars".parse::<FieldProfile>().unwrap_err();
-        assert!(err.to_string().contains("robocup97, ssl-b, ssl-a"));
+        assert!(err
+            .to_string()
+            .contains("robocup97, ssl-b, ssl-a, vss-3v3, vss-5v5"));
     }
 
     #[test]

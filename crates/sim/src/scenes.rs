@@ -1,9 +1,7 @@
 //! Random scenes: robots and a ball placed apart from each other on the field, for
 //! rendering test frames and for scenario tests.
 
-use field::{
-    BallState, Pose, Profile, RobotFrame, RobotId, RobotState, TeamColor, Vec2, WorldState,
-};
+use field::{BallState, Pose, Profile, RobotId, RobotState, TeamColor, Vec2, WorldState};
 use rand::{Rng, RngExt};
 
 /// Every robot of both teams (robot 0 of each on the goalkeeper's elongated frame) and
@@ -38,9 +36,9 @@ pub fn random_scene<R: Rng>(profile: &Profile, rng: &mut R, t: f64) -> WorldStat
                 velocity: Vec2::zeros(),
                 angular_velocity: 0.0,
                 frame: if number == 0 {
-                    RobotFrame::Elongated
+                    profile.frames.goalkeeper
                 } else {
-                    RobotFrame::Base
+                    profile.frames.player
                 },
             });
         }

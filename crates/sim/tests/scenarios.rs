@@ -7,11 +7,24 @@ fn profile() -> Profile {
     FieldProfile::Robocup97.profile()
 }
 
+/// The walled fields: robocup97 and the two VSS ones.
+const WALLED: [FieldProfile; 3] = [
+    FieldProfile::Robocup97,
+    FieldProfile::Vss3v3,
+    FieldProfile::Vss5v5,
+];
+
 /// A world with one blue robot (base frame) parked in a corner, out of the way.
 fn one_robot_world() -> Simulator {
-    let p = profile();
-    let mut sim = Simulator::new(&p, [&[RobotFrame::Base][..], &[]], SimConfig::default(), 7);
-    sim.place_robot(blue(0), Pose::new(-1200.0, -600.0, 0.0))
+    one_robot_world_on(&profile())
+}
+
+/// A world on `p` with one blue field player parked near a corner, out of the way.
+fn one_robot_world_on(p: &Profile) -> Simulator {
+    let mut sim = Simulator::new(p, [&[p.frames.player][..], &[]], SimConfig::default(), 7);
+    let f = p.field;
+    let corner = Vec2::new(-(f.half_length() - 170.0), -(f.half_width() - 162.5));
+    sim.place_robot(blue(0), Pose::new(corner.x, corner.y, 0.0))
         .unwrap();
     sim
 }
@@ -107,37 +120,52 @@ fn a_robot_at_full_speed_reaches_but_never_exceeds_the_top_speed() {
 
 #[test]
 fn a_robot_cannot_leave_the_field_through_a_wall() {
-    let p = profile();
-    let f = p.field;
-    for k in 0..16 {
-        let heading = k as f64 * std::f64::consts::TAU / 16.0;
-        let mut sim = one_robot_world();
-        sim.place_robot(blue(0), Pose::new(300.0, 200.0, heading))
-            .unwrap();
-        for _ in 0..(240 * 6) {
-            sim.command(
+    for name in WALLED {
+        let p = name.profile();
+        let f = p.field;
+        let top = p.robot.top_speed;
+        for k in 0..16 {
+            let heading = k as f64 * std::f64::consts::TAU / 16.0;
+            let mut sim = one_robot_world_on(&p);
+            sim.place_robot(
                 blue(0),
-                RobotCommand::Wheels {
-                    left: 900.0,
-                    right: 890.0,
-                },
+                Pose::new(0.2 * f.half_length(), 0.25 * f.half_width(), heading),
             )
             .unwrap();
-            sim.step();
-            let pos = sim.state().robots[0].pose.position;
-            assert!(pos.y.abs() < f.half_width(), "heading {heading}: {pos:?}");
-            assert!(
-                pos.x.abs() < f.half_length() + f.goal_depth,
-                "heading {heading}: {pos:?}"
-            );
+            for _ in 0..(240 * 6) {
+                sim.command(
+                    blue(0),
+                    RobotCommand::Wheels {
+                        left: top,
+                        right: 0.99 * top,
+                    },
+                )
+                .unwrap();
+                sim.step();
+                let pos = sim.state().robots[0].pose.position;
+                assert!(
+                    pos.y.abs() < f.half_width(),
+                    "{name} heading {heading}: {pos:?}"
+                );
+                assert!(
+                    pos.x.abs() < f.half_length() + f.goal_depth,
+                    "{name} heading {heading}: {pos:?}"
+                );
+            }
         }
     }
 }
 
 #[test]
 fn a_ball_pushed_into_the_goal_counts_once_and_resets_to_kick_off() {
-    let p = profile();
-    let mut sim = one_robot_world();
+    for name in WALLED {
+        a_ball_pushed_into_the_goal_counts_once_on(&name.profile());
+    }
+}
+
+fn a_ball_pushed_into_the_goal_counts_once_on(p: &Profile) {
+    let p = *p;
+    let mut sim = one_robot_world_on(&p);
     let kickoff = |kicking: bool| p.default_kickoff_positions(1, kicking);
     let mut referee = Referee::new(
         &p,
@@ -146,12 +174,14 @@ fn a_ball_pushed_into_the_goal_counts_once_and_resets_to_kick_off() {
     );
     referee.start(&mut sim);
     // The robot drives the ball from just in front of the +x goal into it.
-    sim.place_ball(Vec2::new(p.field.half_length() - 150.0, 0.0), Vec2::zeros());
-    sim.place_robot(blue(0), Pose::new(p.field.half_length() - 250.0, 0.0, 0.0))
+    let ball_x = p.field.half_length() - 150.0;
+    let behind = p.frames.player.length() / 2.0 + p.ball.radius() + 20.0;
+    sim.place_ball(Vec2::new(ball_x, 0.0), Vec2::zeros());
+    sim.place_robot(blue(0), Pose::new(ball_x - behind, 0.0, 0.0))
         .unwrap();
     let mut goals = Vec::new();
     let mut kickoffs = 0;
-    for _ in 0..(30 * 4) {
+    for _ in 0..(p.camera_rate * 4.0) as usize {
         sim.command(
             blue(0),
             RobotCommand::Velocity {

@@ -4,7 +4,7 @@
 //! CMUnited-97 team is measured against.
 
 use crate::{Brain, Team};
-use field::{Profile, RobotCommand, RobotFrame, Vec2};
+use field::{Profile, RobotCommand, Vec2};
 use skills::{go_to_point, within_limits, ControlGains};
 use tracking::WorldModel;
 
@@ -14,7 +14,8 @@ struct ChaserBrain {
     number: u8,
     gains: ControlGains,
     model: field::RobotModel,
-    ball_radius: f64,
+    /// From a robot's centre to the ball's when they touch front on, mm.
+    reach: f64,
 }
 
 impl Team for Chaser {
@@ -27,7 +28,7 @@ impl Team for Chaser {
             number,
             gains: ControlGains::default(),
             model: profile.robot,
-            ball_radius: profile.ball.radius(),
+            reach: profile.frames.player.length() / 2.0 + profile.ball.radius(),
         })
     }
 }
@@ -48,7 +49,7 @@ impl Brain for ChaserBrain {
             me.position,
             ball.position,
             world.opponent_goal(),
-            self.ball_radius,
+            self.reach,
         );
         // The target comes from a finite world model; if not, stand still.
         go_to_point(&pose, target, &self.gains)
@@ -59,14 +60,13 @@ impl Brain for ChaserBrain {
 
 /// Where to drive to push the ball at `ball` towards `goal`: through the ball when
 /// behind it, to a point behind it otherwise, around it when it is in the way.
-fn push_target(me: Vec2, ball: Vec2, goal: Vec2, ball_radius: f64) -> Vec2 {
+fn push_target(me: Vec2, ball: Vec2, goal: Vec2, reach: f64) -> Vec2 {
     let to_goal = goal - ball;
     let u = if to_goal.norm() > 1e-6 {
         to_goal.normalize()
     } else {
         Vec2::new(1.0, 0.0)
     };
-    let reach = RobotFrame::Base.length() / 2.0 + ball_radius;
     let rel = me - ball;
     let along = rel.dot(&u);
     let lateral = rel.x * u.y - rel.y * u.x;
@@ -90,14 +90,14 @@ mod tests {
     #[test]
     fn lined_up_behind_the_ball_it_drives_through_it() {
         let goal = Vec2::new(1370.0, 0.0);
-        let target = push_target(Vec2::new(-100.0, 0.0), Vec2::zeros(), goal, 21.0);
+        let target = push_target(Vec2::new(-100.0, 0.0), Vec2::zeros(), goal, 81.0);
         assert!(target.x > 0.0 && target.y.abs() < 1e-9);
     }
 
     #[test]
     fn in_front_of_the_ball_it_goes_round_it() {
         let goal = Vec2::new(1370.0, 0.0);
-        let target = push_target(Vec2::new(80.0, 5.0), Vec2::zeros(), goal, 21.0);
+        let target = push_target(Vec2::new(80.0, 5.0), Vec2::zeros(), goal, 81.0);
         // Goes to the side it is already on, not through the ball.
         assert!(target.y > 60.0, "{target:?}");
     }

@@ -19,7 +19,7 @@
 //! ```
 
 use crate::color::{ColorClass, YuvBox};
-use field::{Calibration, Markers};
+use field::{Calibration, Markers, Profile};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -74,6 +74,31 @@ impl Default for Sizes {
             ball_area_px: [25, 120],
             team_area_px: [40, 160],
             patch_area_px: [10, 70],
+        }
+    }
+}
+
+impl Sizes {
+    /// The area ranges for markers and a ball of these sizes (mm) seen at `px_per_mm`:
+    /// the default ranges, scaled by how much larger the blobs appear than on the
+    /// default camera over the robocup97 markers.
+    pub fn for_camera(markers: &Markers, ball_diameter: f64, px_per_mm: f64) -> Sizes {
+        let reference = field::FieldProfile::Robocup97.profile();
+        let reference_scale = Calibration::default().scale_at(field::Vec2::zeros());
+        let scaled = |range: [u32; 2], diameter: f64, reference_diameter: f64| {
+            let ratio = (diameter * px_per_mm / (reference_diameter * reference_scale)).powi(2);
+            range.map(|a| (a as f64 * ratio).round().max(1.0) as u32)
+        };
+        let d = Sizes::default();
+        let m = &reference.markers;
+        Sizes {
+            ball_area_px: scaled(d.ball_area_px, ball_diameter, reference.ball.diameter),
+            team_area_px: scaled(
+                d.team_area_px,
+                markers.team_circle_diameter,
+                m.team_circle_diameter,
+            ),
+            patch_area_px: scaled(d.patch_area_px, markers.patch_diameter, m.patch_diameter),
         }
     }
 }
@@ -156,6 +181,22 @@ impl Default for VisionConfig {
 }
 
 impl VisionConfig {
+    /// The configuration for the camera of field profile `profile`: its calibration, its
+    /// markers and blob sizes to match; `None` for a field no single camera covers.
+    pub fn for_profile(profile: &Profile) -> Option<VisionConfig> {
+        let camera = profile.camera?;
+        Some(VisionConfig {
+            camera,
+            colors: Colors::default(),
+            sizes: Sizes::for_camera(
+                &profile.markers,
+                profile.ball.diameter,
+                camera.scale_at(field::Vec2::zeros()),
+            ),
+            markers: profile.markers,
+        })
+    }
+
     /// The colour boxes in table order (ball first: it wins where boxes overlap).
     pub fn color_boxes(&self) -> [(ColorClass, YuvBox); 4] {
         [
@@ -255,6 +296,51 @@ impl VisionConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_camera_profile_gets_its_calibration_and_sizes_that_fit_its_blobs() {
+        use field::FieldProfile;
+        let robocup97 = VisionConfig::for_profile(&FieldProfile::Robocup97.profile());
+        assert_eq!(robocup97, Some(VisionConfig::default()));
+        assert_eq!(
+            VisionConfig::for_profile(&FieldProfile::SslB.profile()),
+            None
+        );
+        for name in [FieldProfile::Vss3v3, FieldProfile::Vss5v5] {
+            let p = name.profile();
+            let c = VisionConfig::for_profile(&p).unwrap_or_default();
+            assert_eq!(c.markers, p.markers);
+            let s = c.camera.scale_at(field::Vec2::zeros());
+            let disc = |d: f64| std::f64::consts::PI * (d * s / 2.0).powi(2);
+            for (range, d) in [
+                (c.sizes.ball_area_px, p.ball.diameter),
+                (c.sizes.team_area_px, p.markers.team_circle_diameter),
+                (c.sizes.patch_area_px, p.markers.patch_diameter),
+            ] {
+                let area = disc(d);
+                assert!(
+                    range[0] as f64 <= 0.6 * area && area * 1.5 <= range[1] as f64,
+                    "{name}: {area} in {range:?}"
+                );
+            }
+            // The whole field and its goals are in the image.
+            let f = p.field;
+            for corner in [[1.0, 1.0], [-1.0, -1.0]] {
+                let at = field::Vec2::new(
+                    corner[0] * (f.half_length() + f.goal_depth),
+                    corner[1] * f.half_width(),
+                );
+                let px = c.camera.field_to_pixel(at).unwrap_or_default();
+                assert!(
+                    px.x > 0.0
+                        && px.y > 0.0
+                        && px.x < c.camera.width as f64
+                        && px.y < c.camera.height as f64,
+                    "{name}: {px:?}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn a_section_alone_keeps_the_other_defaults_and_round_trips() {
