@@ -26,7 +26,7 @@ use skills::{
     go_to_point, go_to_pose, handle_ball, intermediate_target, within_limits, BallAction, Bodies,
     ControlGains, Obstacle, Unsticker,
 };
-use tracking::{BallEstimate, RobotEstimate, WorldModel};
+use tracking::{BallEstimate, Restart, RobotEstimate, WorldModel};
 
 /// The CMUnited-97 team: an agreement and the ideas switched off.
 pub struct Cmunited {
@@ -37,6 +37,14 @@ pub struct Cmunited {
 impl Cmunited {
     pub fn new(agreement: LockerRoom, without: Ablations) -> Cmunited {
         Cmunited { agreement, without }
+    }
+
+    /// The agreement for the team size of `profile`: its formations for that many
+    /// robots, or (with none) the five-a-side ones, extra robots guarding the goal.
+    fn agreement_for(&self, profile: &Profile) -> LockerRoom {
+        self.agreement
+            .for_team(profile.robots_per_team)
+            .unwrap_or_else(|| self.agreement.clone())
     }
 }
 
@@ -55,9 +63,9 @@ impl Team for Cmunited {
         (0..profile.robots_per_team)
             .map(|i| {
                 if i == 0 {
-                    RobotFrame::Elongated
+                    profile.frames.goalkeeper
                 } else {
-                    RobotFrame::Base
+                    profile.frames.player
                 }
             })
             .collect()
@@ -75,7 +83,9 @@ impl Team for Cmunited {
         kicking: bool,
     ) -> Option<Vec<Pose>> {
         let scale = field_scale(profile);
-        let spots = self.agreement.kickoff_positions(formation, kicking);
+        let spots = self
+            .agreement_for(profile)
+            .kickoff_positions(formation, kicking);
         (spots.len() == profile.robots_per_team).then(|| {
             spots
                 .into_iter()
@@ -90,7 +100,7 @@ impl Team for Cmunited {
     fn brain(&self, number: u8, profile: &Profile) -> Box<dyn Brain> {
         Box::new(CmunitedBrain::new(
             number as usize,
-            self.agreement.clone(),
+            self.agreement_for(profile),
             self.without,
             profile,
         ))
@@ -196,8 +206,8 @@ impl CmunitedBrain {
             model: profile.robot,
             field: profile.field,
             bodies: Bodies {
-                robot_half_length: RobotFrame::Base.length() / 2.0,
-                robot_radius: RobotFrame::Base.bounding_radius(),
+                robot_half_length: profile.frames.player.length() / 2.0,
+                robot_radius: profile.frames.player.bounding_radius(),
                 ball_radius: profile.ball.radius(),
             },
             scale: field_scale(profile),
@@ -221,8 +231,8 @@ impl CmunitedBrain {
 
     fn home(&self, number: usize) -> Option<Vec2> {
         let Some(name) = self.roles.positions.get(number) else {
-            // Robots beyond the five-a-side agreement (SSL fields) guard the goal, spread
-            // across the own half.
+            // Robots beyond the agreement's formations (a team size it has none for)
+            // guard the goal, spread across the own half.
             let extra = number - self.roles.positions.len();
             let y = if extra.is_multiple_of(2) { 0.3 } else { -0.3 } * self.field.half_width();
             return Some(Vec2::new(-0.55 * self.field.half_length(), y));
@@ -431,6 +441,21 @@ impl CmunitedBrain {
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(n, _)| (n, wait))
+    }
+
+    /// This robot's kick-off spot in the formation played (kicking or receiving), on
+    /// this field; for a robot the formation has no spot for, its home pulled back out
+    /// of the centre circle into the own half.
+    fn kickoff_spot(&self, kicking: bool) -> Option<Vec2> {
+        let spots = self
+            .agreement
+            .kickoff_positions(&self.roles.formation, kicking);
+        if let Some(p) = spots.get(self.number) {
+            return Some(p.component_mul(&self.scale));
+        }
+        let home = self.home(self.number)?;
+        let clear = self.field.center_circle_radius + self.bodies.robot_radius;
+        Some(Vec2::new(home.x.min(-clear), home.y))
     }
 
     /// Where a shot from `ball` aims: the goal's back, level with the ball but inside
@@ -671,9 +696,16 @@ impl Brain for CmunitedBrain {
             .others(me.id)
             .map(|r| Obstacle {
                 position: r.position,
-                radius: RobotFrame::Base.bounding_radius(),
+                radius: self.bodies.robot_radius,
             })
             .collect();
+        if let Some(Restart::Kickoff { ours }) = world.restart {
+            // A referee that leaves the placing to the teams called a kick-off: every
+            // robot to its formation's spot in the own half, facing the opponents.
+            self.thought.mode = Some("kickoff".into());
+            let spot = self.kickoff_spot(ours).unwrap_or(pose.position);
+            return self.drive(&me, &pose, spot, Some(0.0), &obstacles, true);
+        }
         let (Some(ball), Some(plan)) = (world.ball, plan) else {
             // No ball: everyone to their place.
             self.thought.mode = Some("no ball".into());
@@ -782,6 +814,7 @@ mod tests {
                 .collect(),
             opponents: Vec::new(),
             situation,
+            restart: None,
         }
     }
 
@@ -885,6 +918,75 @@ mod tests {
         );
         let (ta, tb) = (a.target.unwrap_or_default(), b.target.unwrap_or_default());
         assert!((ta + tb).norm() < 1e-6, "{ta:?} vs {tb:?}");
+    }
+
+    #[test]
+    fn kickoff_lineups_of_every_team_size_fit_their_fields() {
+        let team = Cmunited::default();
+        for name in FieldProfile::ALL {
+            let p = name.profile();
+            let f = p.field;
+            let apart = 2.0 * p.frames.goalkeeper.bounding_radius();
+            for formation in ["balanced", "defensive", "offensive"] {
+                for kicking in [true, false] {
+                    let what = format!("{name} {formation} kicking {kicking}");
+                    let poses = team
+                        .formation_kickoff(&p, formation, kicking)
+                        .unwrap_or_else(|| panic!("{what}: no spots"));
+                    assert_eq!(poses.len(), p.robots_per_team, "{what}");
+                    let mut in_circle = 0;
+                    for (i, a) in poses.iter().enumerate() {
+                        let at = a.position;
+                        assert!(at.x < 0.0, "{what}: robot {i} at {at:?}");
+                        let inside = at.x.abs() + p.frames.goalkeeper.length() / 2.0
+                            < f.half_length()
+                            && at.y.abs() + p.frames.player.width() / 2.0 < f.half_width();
+                        assert!(inside, "{what}: robot {i} at {at:?}");
+                        for b in &poses[i + 1..] {
+                            assert!((at - b.position).norm() > apart, "{what}: {at:?}");
+                        }
+                        if at.norm() < f.center_circle_radius {
+                            in_circle += 1;
+                            // Only the kicker, behind the ball and clear of it.
+                            assert!(at.y.abs() < 1.0, "{what}: {at:?}");
+                            let touch = p.frames.player.length() / 2.0 + p.ball.radius();
+                            assert!(-at.x > touch, "{what}: {at:?}");
+                        }
+                    }
+                    assert_eq!(in_circle, usize::from(kicking), "{what}");
+                    // The goalkeeper stands in its goal area.
+                    let keeper = poses[0].position;
+                    assert!(
+                        keeper.x < -f.half_length() + f.goal_area_depth.max(200.0),
+                        "{what}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_kickoff_called_by_the_referee_sends_every_robot_to_its_spot() {
+        let profile = FieldProfile::Robocup97.profile();
+        let mut model = world(Vec2::zeros(), &LINEUP, tracking::Situation::default());
+        model.restart = Some(Restart::Kickoff { ours: false });
+        let spots = LockerRoom::cmunited97().kickoff_positions("balanced", false);
+        for n in 0..5 {
+            let mut brain =
+                CmunitedBrain::new(n, LockerRoom::cmunited97(), Ablations::NONE, &profile);
+            brain.decide(&model);
+            let thought = brain.thought().unwrap_or_default();
+            assert_eq!(thought.mode.as_deref(), Some("kickoff"), "robot {n}");
+            assert_eq!(thought.target, Some(spots[n]), "robot {n}");
+        }
+        // Without the call, the forwards play on from where they are.
+        let mut brain = CmunitedBrain::new(3, LockerRoom::cmunited97(), Ablations::NONE, &profile);
+        model.restart = None;
+        brain.decide(&model);
+        assert_ne!(
+            brain.thought().unwrap_or_default().mode.as_deref(),
+            Some("kickoff")
+        );
     }
 
     fn test_brain(profile: &Profile) -> CmunitedBrain {

@@ -7,6 +7,11 @@
 //! independent brains act together without negotiating: the positions, the formations,
 //! the conditions for switching formation and the evaluation constants. It is one TOML
 //! file, shipped with the binary (`cmunited97.toml`) and replaceable.
+//!
+//! The paper's team had five robots. The agreement's top-level formations are for five;
+//! its `[sizes.N]` sections give the same formations (by name) for teams of other sizes
+//! (3 for VSS 3v3, 6 for SSL division B, 11 for division A), so that the switch rules
+//! hold for every size and [`LockerRoom::for_team`] picks the set a match needs.
 
 use crate::evaluation::EvaluationParams;
 use crate::goalkeeper::GoalkeeperParams;
@@ -197,6 +202,16 @@ pub struct LockerRoom {
     pub ball_handling: BallHandlingParams,
     #[serde(default)]
     pub avoidance: AvoidanceParams,
+    /// Formations for teams of other sizes, keyed by the number of robots a side.
+    #[serde(default)]
+    pub sizes: BTreeMap<String, Squad>,
+}
+
+/// The formations of one team size: the same names as the top-level ones.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Squad {
+    pub formations: BTreeMap<String, Formation>,
 }
 
 /// A locker-room file that cannot be used: the key and the reason.
@@ -233,7 +248,39 @@ impl LockerRoom {
 
     fn check(&self, robots: usize) -> Result<(), AgreementError> {
         let err = |key: String, reason: String| Err(AgreementError { key, reason });
-        if !self.formations.contains_key(&self.default_formation) {
+        self.check_formations(&self.formations, robots, "formations")?;
+        for (size, squad) in &self.sizes {
+            let key = format!("sizes.{size}");
+            let n: usize = match size.parse() {
+                Ok(n) if n >= 1 && n != robots => n,
+                _ => {
+                    return err(
+                        key,
+                        format!("must be a team size other than {robots} (robots a side)"),
+                    )
+                }
+            };
+            // Every size has the formations the default and the switch rules name.
+            self.check_formations(&squad.formations, n, &format!("{key}.formations"))?;
+        }
+        if !(self.evaluation.min_dist > 0.0 && self.evaluation.max_denominator > 0.0) {
+            return err(
+                "evaluation".into(),
+                "min_dist and max_denominator must be positive".into(),
+            );
+        }
+        Ok(())
+    }
+
+    /// Checks one set of formations for teams of `robots`; `section` names it in errors.
+    fn check_formations(
+        &self,
+        formations: &BTreeMap<String, Formation>,
+        robots: usize,
+        section: &str,
+    ) -> Result<(), AgreementError> {
+        let err = |key: String, reason: String| Err(AgreementError { key, reason });
+        if !formations.contains_key(&self.default_formation) {
             return err(
                 "default_formation".into(),
                 format!("no formation '{}'", self.default_formation),
@@ -253,17 +300,17 @@ impl LockerRoom {
                 }
             }
         }
-        for (name, f) in &self.formations {
+        for (name, f) in formations {
             if f.positions.len() != robots {
                 return err(
-                    format!("formations.{name}.positions"),
+                    format!("{section}.{name}.positions"),
                     format!("{} positions for {robots} robots", f.positions.len()),
                 );
             }
             for p in &f.positions {
                 if !self.positions.contains_key(p) {
                     return err(
-                        format!("formations.{name}.positions"),
+                        format!("{section}.{name}.positions"),
                         format!("no position '{p}'"),
                     );
                 }
@@ -278,15 +325,15 @@ impl LockerRoom {
                 .collect();
             if keepers != [0] {
                 return err(
-                    format!("formations.{name}.positions"),
+                    format!("{section}.{name}.positions"),
                     "the goalkeeper must be the first, and the only one".into(),
                 );
             }
         }
-        for (name, f) in &self.formations {
+        for (name, f) in formations {
             if let Some(k) = &f.kickoff {
                 for (side, spots) in [("kicking", &k.kicking), ("receiving", &k.receiving)] {
-                    let key = format!("formations.{name}.kickoff.{side}");
+                    let key = format!("{section}.{name}.kickoff.{side}");
                     if spots.len() != robots {
                         return err(key, format!("{} spots for {robots} robots", spots.len()));
                     }
@@ -300,20 +347,34 @@ impl LockerRoom {
             }
         }
         for (i, rule) in self.switch.iter().enumerate() {
-            if !self.formations.contains_key(&rule.formation) {
+            if !formations.contains_key(&rule.formation) {
                 return err(
                     format!("switch[{i}].formation"),
                     format!("no formation '{}'", rule.formation),
                 );
             }
         }
-        if !(self.evaluation.min_dist > 0.0 && self.evaluation.max_denominator > 0.0) {
-            return err(
-                "evaluation".into(),
-                "min_dist and max_denominator must be positive".into(),
-            );
-        }
         Ok(())
+    }
+
+    /// The number of robots a side the top-level formations are for.
+    pub fn team_size(&self) -> usize {
+        self.formations
+            .get(&self.default_formation)
+            .map_or(0, |f| f.positions.len())
+    }
+
+    /// The agreement for teams of `robots`: the top-level formations when they are for
+    /// that many, else those of its `[sizes.N]` section; `None` when it has none.
+    pub fn for_team(&self, robots: usize) -> Option<LockerRoom> {
+        if robots == self.team_size() {
+            return Some(self.clone());
+        }
+        let squad = self.sizes.get(&robots.to_string())?;
+        Some(LockerRoom {
+            formations: squad.formations.clone(),
+            ..self.clone()
+        })
     }
 
     /// Kick-off spots of `formation` (mm, attacking +x, robot order).
@@ -404,6 +465,59 @@ mod tests {
         );
         let e = LockerRoom::parse(&bad, 5).unwrap_err();
         assert_eq!(e.key, "formations.balanced.kickoff.kicking");
+    }
+
+    #[test]
+    fn every_team_size_has_the_three_formations_with_a_goalkeeper_first() {
+        let a = LockerRoom::cmunited97();
+        assert_eq!(a.team_size(), 5);
+        for robots in [3, 5, 6, 11] {
+            let squad = a
+                .for_team(robots)
+                .unwrap_or_else(|| panic!("no formations for {robots}"));
+            assert_eq!(squad.team_size(), robots);
+            for name in ["balanced", "defensive", "offensive"] {
+                let f = &squad.formations[name];
+                assert_eq!(f.positions.len(), robots, "{robots} {name}");
+                assert_eq!(
+                    squad.positions[&f.positions[0]].class,
+                    PositionClass::Goalkeeper
+                );
+                // Every position once: two robots never share a home.
+                let mut unique = f.positions.clone();
+                unique.sort();
+                unique.dedup();
+                assert_eq!(unique.len(), robots, "{robots} {name}: {:?}", f.positions);
+                for kicking in [true, false] {
+                    assert_eq!(squad.kickoff_positions(name, kicking).len(), robots);
+                }
+            }
+            // The switch rules hold for every size.
+            assert_eq!(squad.formation_for(-1, 500.0), "offensive");
+        }
+        // Five a side is the top level, unchanged.
+        assert_eq!(a.for_team(5), Some(a.clone()));
+        assert_eq!(a.for_team(4), None);
+    }
+
+    #[test]
+    fn a_size_section_is_checked_like_the_top_level() {
+        let short = CMUNITED97.replace(
+            "positions = [\"goalkeeper\", \"sweeper\", \"center-forward\"]",
+            "positions = [\"goalkeeper\", \"sweeper\"]",
+        );
+        let e = LockerRoom::parse(&short, 5).unwrap_err();
+        assert_eq!(e.key, "sizes.3.formations.balanced.positions");
+        assert!(e.reason.contains("2 positions for 3 robots"), "{e}");
+        let missing = CMUNITED97.replace(
+            "[sizes.3.formations.offensive]",
+            "[sizes.3.formations.attacking]",
+        );
+        let e = LockerRoom::parse(&missing, 5).unwrap_err();
+        assert!(e.reason.contains("no formation 'offensive'"), "{e}");
+        let odd = CMUNITED97.replace("[sizes.3.", "[sizes.three.");
+        let e = LockerRoom::parse(&odd, 5).unwrap_err();
+        assert_eq!(e.key, "sizes.three");
     }
 
     #[test]

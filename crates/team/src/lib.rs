@@ -59,7 +59,7 @@ pub struct Thought {
     /// The position (role) it plays, e.g. `left-forward`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub position: Option<String>,
-    /// `active`, `auxiliary`, `inactive`, `goalkeeper`, `restart`, `defending` or
+    /// `active`, `auxiliary`, `inactive`, `goalkeeper`, `restart`, `defending`, `kickoff` or
     /// `no ball` (the world model has lost the ball: everyone goes to their place).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mode: Option<String>,
@@ -150,7 +150,7 @@ pub trait Team: Send + Sync {
 
     /// The body frame of each robot, in number order.
     fn frames(&self, profile: &Profile) -> Vec<RobotFrame> {
-        vec![RobotFrame::Base; profile.robots_per_team]
+        vec![profile.frames.player; profile.robots_per_team]
     }
 
     /// Kick-off positions for a team attacking +x.

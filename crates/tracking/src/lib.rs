@@ -31,5 +31,5 @@ pub use audit::IdentityAudit;
 pub use ball_tracker::BallTrackerConfig;
 pub use tracker::{Association, Tracker, TrackerConfig};
 pub use world_model::{
-    lambda_for_deceleration, BallEstimate, RobotEstimate, Situation, WorldModel,
+    lambda_for_deceleration, BallEstimate, Restart, RobotEstimate, Situation, WorldModel,
 };

@@ -494,6 +494,7 @@ impl Tracker {
                 .map(estimate)
                 .collect(),
             situation: Situation::default(),
+            restart: None,
         }
     }
 }

@@ -160,6 +160,15 @@ impl Situation {
     }
 }
 
+/// A restart called by a referee that leaves the robots to place themselves (an SSL
+/// game controller, VSSReferee); the embedded referee places them itself.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Restart {
+    /// Line up for a kick-off in the own half; `ours` when we kick off.
+    Kickoff { ours: bool },
+}
+
 /// One team's estimate of the field at one instant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WorldModel {
@@ -175,6 +184,9 @@ pub struct WorldModel {
     /// Score and time left; zero until the match fills it in.
     #[serde(default)]
     pub situation: Situation,
+    /// The restart the referee has called and not yet started; `None` in play.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restart: Option<Restart>,
 }
 
 impl WorldModel {
@@ -229,6 +241,7 @@ impl WorldModel {
                 .map(estimate)
                 .collect(),
             situation: Situation::default(),
+            restart: None,
         }
     }
 
