@@ -938,7 +938,7 @@ mod tests {
                     for (i, a) in poses.iter().enumerate() {
                         let at = a.position;
                         assert!(at.x < 0.0, "{what}: robot {i} at {at:?}");
-                        let inside = at.x.abs() + p.frames.goalkeeper.length() / 2.0
+                        let inside = at.x.abs() + p.frames.goalkeeper.width() / 2.0
                             < f.half_length()
                             && at.y.abs() + p.frames.player.width() / 2.0 < f.half_width();
                         assert!(inside, "{what}: robot {i} at {at:?}");
