@@ -580,6 +580,7 @@ impl Tracker {
                 .map(estimate)
                 .collect(),
             situation: Situation::default(),
+            restart: None,
         }
     }
 }
