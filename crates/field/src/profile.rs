@@ -152,6 +152,10 @@ pub enum RobotFrame {
     Wide,
     /// 75 x 75 mm: the VSS robot (at most a 75 mm cube), goalkeeper included.
     Cube,
+    /// The SSL robot: a cylinder 180 mm across (grSim's, the ER-Force simulator's and the
+    /// rules' largest), goalkeeper included. Brains that drive through the ball reach it
+    /// at its rim, 90 mm from the centre; obstacles keep 90 mm, not a square's corners.
+    Round,
 }
 
 impl RobotFrame {
@@ -162,6 +166,7 @@ impl RobotFrame {
             RobotFrame::Elongated => 180.0,
             RobotFrame::Wide => 120.0,
             RobotFrame::Cube => 75.0,
+            RobotFrame::Round => 180.0,
         }
     }
 
@@ -172,12 +177,21 @@ impl RobotFrame {
             RobotFrame::Elongated => 100.0,
             RobotFrame::Wide => 150.0,
             RobotFrame::Cube => 75.0,
+            RobotFrame::Round => 180.0,
         }
     }
 
     /// Radius of the circle that encloses the frame.
     pub fn bounding_radius(self) -> f64 {
-        (self.length().powi(2) + self.width().powi(2)).sqrt() / 2.0
+        match self {
+            RobotFrame::Round => self.length() / 2.0,
+            _ => (self.length().powi(2) + self.width().powi(2)).sqrt() / 2.0,
+        }
+    }
+
+    /// True for a round body (the sim makes it a cylinder, not a box).
+    pub fn is_round(self) -> bool {
+        self == RobotFrame::Round
     }
 }
 
@@ -271,6 +285,15 @@ impl Rules {
     pub fn match_duration(&self) -> f64 {
         self.half_duration * self.halves as f64
     }
+
+    /// The rules where nobody places a stuck ball (another league's referee, or none):
+    /// a team must not wait for that restart.
+    pub fn without_stuck_ball(self) -> Rules {
+        Rules {
+            stuck_ball_time: f64::INFINITY,
+            ..self
+        }
+    }
 }
 
 /// Everything that describes the world of one field profile.
@@ -319,6 +342,10 @@ impl Profile {
             player: RobotFrame::Base,
             goalkeeper: RobotFrame::Elongated,
         };
+        let ssl_frames = Frames {
+            player: RobotFrame::Round,
+            goalkeeper: RobotFrame::Round,
+        };
         let vss_frames = Frames {
             player: RobotFrame::Cube,
             goalkeeper: RobotFrame::Cube,
@@ -362,6 +389,8 @@ impl Profile {
             rules,
             30.0,
         );
+        // The SSL robots are round and larger; they drive as the CMUnited-97 robot.
+        let ssl = (cmunited_robot, ssl_frames, cmunited_markers, rules, 30.0);
         // FIRASim steps 16 ms at a time and sends one frame a step.
         let vss = (vss_robot, vss_frames, vss_markers, vss_rules, 62.5);
         // An overhead camera of 640 x 480 px centred on the field at `px_per_mm`.
@@ -404,7 +433,7 @@ impl Profile {
                     },
                     golf_ball(43.0, 0.046),
                     6,
-                    cmunited,
+                    ssl,
                     None,
                 ),
                 FieldProfile::SslA => (
@@ -421,7 +450,7 @@ impl Profile {
                     },
                     golf_ball(43.0, 0.046),
                     11,
-                    cmunited,
+                    ssl,
                     None,
                 ),
                 // VSS fields are walled all round with 70 mm corner triangles (the VSS

@@ -127,16 +127,21 @@ impl Simulator {
         let mut robots = Vec::new();
         for team in TeamColor::BOTH {
             for (number, frame) in frames[team.index()].iter().enumerate() {
-                let (body, collider) = world.insert(
-                    RigidBodyBuilder::dynamic(),
+                let shape = if frame.is_round() {
+                    ColliderBuilder::ball((frame.bounding_radius() * SCALE) as Real)
+                } else {
                     ColliderBuilder::cuboid(
                         (frame.length() / 2.0 * SCALE) as Real,
                         (frame.width() / 2.0 * SCALE) as Real,
                     )
-                    .mass(profile.robot.mass as Real)
-                    .restitution(profile.ball.robot_restitution as Real)
-                    .restitution_combine_rule(CoefficientCombineRule::Min)
-                    .friction(0.3),
+                };
+                let (body, collider) = world.insert(
+                    RigidBodyBuilder::dynamic(),
+                    shape
+                        .mass(profile.robot.mass as Real)
+                        .restitution(profile.ball.robot_restitution as Real)
+                        .restitution_combine_rule(CoefficientCombineRule::Min)
+                        .friction(0.3),
                 );
                 let gains = (gain.sample(&mut rng), gain.sample(&mut rng));
                 robots.push(SimRobot {

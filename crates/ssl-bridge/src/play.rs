@@ -3,6 +3,7 @@
 //! simulator as the simulation protocol's local velocity (forward, left = 0, angular: the
 //! differential drive still obeys its non-holonomic constraint) or as grSim packets.
 
+use crate::kicker::{kick_speed, KickerConfig};
 use field::{DetectionFrame, FieldProfile, RobotCommand, TeamColor};
 use serde::Serialize;
 use ssl::prost::Message;
@@ -11,7 +12,7 @@ use std::net::SocketAddr;
 use std::time::{Duration, Instant};
 use team::{team_by_name, Brain, TeamOptions};
 use tracking::recorded::start_positions;
-use tracking::{Situation, Tracker, TrackerConfig};
+use tracking::{PlayObserver, PlayStats, Restart, Situation, Tracker, TrackerConfig};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SimulatorKind {
@@ -40,6 +41,9 @@ pub struct PlayConfig {
     pub interface: Option<std::net::Ipv4Addr>,
     /// Serve the web viewer here: the team's own picture of the game.
     pub view: Option<SocketAddr>,
+    /// Use the robots' kicker (SSL robots have one; the paper's had none); `None` plays
+    /// as the paper's robots did, knocking the ball by driving through it.
+    pub kicker: Option<KickerConfig>,
 }
 
 #[derive(Debug, Clone, Default, Serialize)]
@@ -48,11 +52,16 @@ pub struct PlayReport {
     pub bad_packets: u64,
     pub referee_packets: u64,
     pub commands_sent: u64,
+    /// Commands that asked the kicker to kick (one kick may take a few frames' asking).
+    pub kick_commands: u64,
     /// Detection frames per second of vision time.
     pub vision_rate_hz: f64,
     pub field: String,
     /// True when no referee stream was heard (played as after FORCE_START).
     pub no_referee: bool,
+    /// What our world model saw of our play.
+    #[serde(flatten)]
+    pub seen: PlayStats,
 }
 
 /// (v mm/s, omega rad/s) of a command.
@@ -92,6 +101,20 @@ fn keep_distance(
         .map(|c| skills::within_limits(c, &profile.robot))
 }
 
+/// The restart a game controller's command leaves to the teams to line up for: its
+/// kick-offs (`PREPARE_KICKOFF_*`, until `NORMAL_START`).
+fn restart_of(command: proto::referee::Command, team: TeamColor) -> Option<Restart> {
+    use proto::referee::Command;
+    let kicking = match command {
+        Command::PrepareKickoffBlue => TeamColor::Blue,
+        Command::PrepareKickoffYellow => TeamColor::Yellow,
+        _ => return None,
+    };
+    Some(Restart::Kickoff {
+        ours: kicking == team,
+    })
+}
+
 /// Plays until the vision stops (or `duration` is reached); `announce` hears where the
 /// viewer is served (`config.view`).
 pub fn play(
@@ -108,8 +131,13 @@ pub fn play(
     let mut profile = field.profile();
     let built = team_by_name(&config.team_name, &config.options)
         .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e.to_string()))?;
+    // Neither grSim nor the game controller places a stuck ball as the 1997 rules did.
+    let brain_profile = |p: &field::Profile| field::Profile {
+        rules: p.rules.without_stuck_ball(),
+        ..*p
+    };
     let mut brains: Vec<Box<dyn Brain>> = (0..profile.robots_per_team)
-        .map(|n| built.brain(n as u8, &profile))
+        .map(|n| built.brain(n as u8, &brain_profile(&profile)))
         .collect();
     let mut frames = built.frames(&profile);
     // SSL vision reads each robot's number: the tracker believes it.
@@ -135,12 +163,18 @@ pub fn play(
     let mut buf = vec![0u8; 65_536];
     let (mut first_t, mut last_t) = (None, 0.0);
     let mut last_vision = Instant::now();
-    let mut attack_sign = 1.0;
+    // No referee: blue defends -x, yellow +x (grSim's and the game controller's default).
+    let mut attack_sign = match config.team {
+        TeamColor::Blue => 1.0,
+        TeamColor::Yellow => -1.0,
+    };
+    let mut restart = None;
     let mut situation = Situation::default();
     let mut halted = false;
     let mut keep_away = false;
     // Cameras: learnt from the stream (grSim's geometry lists one calibration a packet).
     let mut merger = ssl::merge::CameraMerger::new(0);
+    let mut observer = PlayObserver::new();
     loop {
         // The referee first: sides, score, and whether to stop.
         if let Some(socket) = &referee {
@@ -172,6 +206,8 @@ pub fn play(
                     TeamColor::Yellow => blue,
                 };
                 let c = r.command();
+                // The game controller leaves the kick-off line-up to the teams.
+                restart = restart_of(c, config.team);
                 keep_away = c == Command::Stop
                     || c == theirs(Command::PrepareKickoffBlue, Command::PrepareKickoffYellow)
                     || c == theirs(Command::DirectFreeBlue, Command::DirectFreeYellow)
@@ -197,7 +233,7 @@ pub fn play(
                     field = p;
                     profile = field.profile();
                     brains = (0..profile.robots_per_team)
-                        .map(|n| built.brain(n as u8, &profile))
+                        .map(|n| built.brain(n as u8, &brain_profile(&profile)))
                         .collect();
                     frames = built.frames(&profile);
                     tracker = Tracker::new(config.team, &profile, tracker_config(&profile));
@@ -229,6 +265,8 @@ pub fn play(
         }
         let mut model = tracker.update(&frame, attack_sign);
         model.situation = situation;
+        model.restart = restart;
+        observer.observe(&model, profile.robots_per_team);
         let mut commands = Vec::new();
         for (n, brain) in brains.iter_mut().enumerate() {
             let decided = brain.decide(&model);
@@ -240,13 +278,20 @@ pub fn play(
                 decided
             };
             let (v, omega) = velocity(command, profile.robot.wheel_base);
-            commands.push((n as u32, v / 1000.0, omega));
+            let kick = match (&config.kicker, halted || keep_away) {
+                (Some(kicker), false) => {
+                    kick_speed(&model, n as u8, brain.thought().as_ref(), kicker)
+                }
+                _ => None,
+            };
+            report.kick_commands += u64::from(kick.is_some());
+            commands.push((n as u32, v / 1000.0, omega, kick));
         }
         let bytes = match config.simulator {
             SimulatorKind::SslSim => proto::RobotControl {
                 robot_commands: commands
                     .iter()
-                    .map(|&(id, forward, angular)| proto::RobotCommand {
+                    .map(|&(id, forward, angular, kick)| proto::RobotCommand {
                         id,
                         move_command: Some(proto::RobotMoveCommand {
                             command: Some(proto::robot_move_command::Command::LocalVelocity(
@@ -257,7 +302,7 @@ pub fn play(
                                 },
                             )),
                         }),
-                        kick_speed: None,
+                        kick_speed: kick.map(|k| k as f32),
                         kick_angle: None,
                         dribbler_speed: None,
                     })
@@ -270,9 +315,9 @@ pub fn play(
                     isteamyellow: config.team == TeamColor::Yellow,
                     robot_commands: commands
                         .iter()
-                        .map(|&(id, forward, angular)| proto::GrSimRobotCommand {
+                        .map(|&(id, forward, angular, kick)| proto::GrSimRobotCommand {
                             id,
-                            kickspeedx: 0.0,
+                            kickspeedx: kick.unwrap_or(0.0) as f32,
                             kickspeedz: 0.0,
                             veltangent: forward as f32,
                             velnormal: 0.0,
@@ -305,12 +350,34 @@ pub fn play(
         0.0
     };
     report.field = field.name().to_string();
+    report.seen = observer.stats().clone();
     Ok(report)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_game_controllers_kickoffs_are_lined_up_for() {
+        use proto::referee::Command;
+        let ours = Some(Restart::Kickoff { ours: true });
+        let theirs = Some(Restart::Kickoff { ours: false });
+        assert_eq!(
+            restart_of(Command::PrepareKickoffBlue, TeamColor::Blue),
+            ours
+        );
+        assert_eq!(
+            restart_of(Command::PrepareKickoffBlue, TeamColor::Yellow),
+            theirs
+        );
+        assert_eq!(
+            restart_of(Command::PrepareKickoffYellow, TeamColor::Yellow),
+            ours
+        );
+        assert_eq!(restart_of(Command::NormalStart, TeamColor::Blue), None);
+        assert_eq!(restart_of(Command::Stop, TeamColor::Blue), None);
+    }
 
     #[test]
     fn at_a_stoppage_a_robot_near_the_ball_backs_away_and_a_far_one_plays_on() {

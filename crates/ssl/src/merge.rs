@@ -57,8 +57,15 @@ impl CameraMerger {
     pub fn push(&mut self, frame: SslDetectionFrame) -> Option<SslDetectionFrame> {
         let mut out = None;
         if self.pending.contains_key(&frame.camera_id) {
-            // A camera reports again before the others: the cycle is over without them.
-            out = self.flush();
+            if self.learning && self.pending.len() == 1 {
+                // One camera, learnt from its second frame: its first is one frame stale
+                // now, and keeping it would hold every later frame back by one.
+                self.pending.clear();
+                self.learning = false;
+            } else {
+                // A camera reports again before the others: the cycle is over without them.
+                out = self.flush();
+            }
         }
         let now = frame.t_capture;
         if self.heard.insert(frame.camera_id, now).is_none() && self.heard.len() > self.expected {
@@ -273,6 +280,21 @@ mod tests {
         // One camera: every frame at once.
         let mut single = CameraMerger::new(1);
         assert!(single.push(frame(0, 2.0, 0.0)).is_some());
+    }
+
+    /// Our `sim --serve` and the ER-Force simulator's 2023B geometry: one camera, learnt
+    /// from its second frame, after which every frame comes through at once (none held
+    /// back a frame behind).
+    #[test]
+    fn one_camera_learnt_from_the_stream_is_not_held_back() {
+        let mut m = CameraMerger::new(0);
+        assert!(m.push(frame(0, 1.0, 0.0)).is_none());
+        for step in 1..5 {
+            let t = 1.0 + step as f64 / 30.0;
+            let out = m.push(frame(0, t, 0.0)).map(|f| f.t_capture);
+            assert_eq!(out, Some(t), "step {step}");
+        }
+        assert_eq!(m.cameras(), 1);
     }
 
     /// grSim, Division B: four cameras, one per quadrant, each step's four frames with

@@ -971,13 +971,14 @@ mod tests {
         let mut model = world(Vec2::zeros(), &LINEUP, tracking::Situation::default());
         model.restart = Some(Restart::Kickoff { ours: false });
         let spots = LockerRoom::cmunited97().kickoff_positions("balanced", false);
-        for n in 0..5 {
+        assert_eq!(spots.len(), 5);
+        for (n, spot) in spots.iter().enumerate() {
             let mut brain =
                 CmunitedBrain::new(n, LockerRoom::cmunited97(), Ablations::NONE, &profile);
             brain.decide(&model);
             let thought = brain.thought().unwrap_or_default();
             assert_eq!(thought.mode.as_deref(), Some("kickoff"), "robot {n}");
-            assert_eq!(thought.target, Some(spots[n]), "robot {n}");
+            assert_eq!(thought.target, Some(*spot), "robot {n}");
         }
         // Without the call, the forwards play on from where they are.
         let mut brain = CmunitedBrain::new(3, LockerRoom::cmunited97(), Ablations::NONE, &profile);

@@ -15,6 +15,8 @@
 //! - [`robot_filter`]: the constant-velocity Kalman filter of each robot.
 //! - [`Tracker`] (`tracker`): one team's view of the field, frame by frame: robots kept by
 //!   association, the ball by gating and confirmation.
+//! - [`observer`]: what a team's own world model says of its play (robots held, travel,
+//!   goals seen), for the bridges to simulators that give no truth.
 //! - [`recorded`]: a recorded stream of detection frames tracked offline, with the start
 //!   positions (which the paper assumes known) found from the first frames.
 //! - [`WorldModel`] (`world_model`): what the agents read, built by a tracker or, in
@@ -25,6 +27,7 @@ pub mod audit;
 pub mod ball_filter;
 pub mod ball_tracker;
 pub mod confirmation;
+pub mod observer;
 pub mod recorded;
 pub mod robot_filter;
 mod tracker;
@@ -32,6 +35,7 @@ mod world_model;
 
 pub use audit::IdentityAudit;
 pub use ball_tracker::BallTrackerConfig;
+pub use observer::{PlayObserver, PlayStats};
 pub use tracker::{Association, Tracker, TrackerConfig};
 pub use world_model::{
     lambda_for_deceleration, BallEstimate, Restart, RobotEstimate, Situation, WorldModel,

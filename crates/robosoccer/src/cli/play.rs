@@ -46,6 +46,10 @@ pub struct PlayArgs {
     /// own picture of the game, with what its robots think.
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8080")]
     view: Option<SocketAddr>,
+    /// Play without the kicker, as the paper's robots did (they knocked the ball by
+    /// driving through it).
+    #[arg(long)]
+    no_kick: bool,
     #[arg(long)]
     json: bool,
 }
@@ -87,6 +91,7 @@ pub fn run(args: PlayArgs) -> ExitCode {
         vision_timeout: std::time::Duration::from_secs(5),
         interface: args.interface,
         view: args.view,
+        kicker: (!args.no_kick).then(ssl_bridge::kicker::KickerConfig::default),
     };
     match ssl_bridge::play::play(&config, |addr| announce(addr, "")) {
         Ok(report) => {
@@ -96,6 +101,15 @@ pub fn run(args: PlayArgs) -> ExitCode {
                 println!(
                     "{} vision packets ({:.1} Hz), {} referee packets, {} robot commands sent, field {}",
                     report.vision_packets, report.vision_rate_hz, report.referee_packets, report.commands_sent, report.field
+                );
+                let seen = &report.seen;
+                println!(
+                    "{} frames played, every own robot held in at least {:.1} % of them, {:.1} m travelled, goals seen {}-{}",
+                    seen.frames_played,
+                    100.0 * seen.worst_held_share(),
+                    seen.own_travel_mm / 1000.0,
+                    seen.goals_seen[0],
+                    seen.goals_seen[1]
                 );
             }
             ExitCode::SUCCESS
