@@ -43,8 +43,13 @@ pub fn message_name(kind: i32) -> Option<&'static str> {
 /// the proto field names, as `MessageToDict(..., preserving_proto_field_name=True)`
 /// prints it. `None` when the bytes are not such a message.
 pub fn to_json(name: &str, payload: &[u8]) -> Option<serde_json::Value> {
+    to_json_in(DESCRIPTORS, name, payload)
+}
+
+/// [`to_json`] over another encoded descriptor set (the VSS crate's, for one).
+pub fn to_json_in(descriptors: &[u8], name: &str, payload: &[u8]) -> Option<serde_json::Value> {
     use prost_reflect::{DescriptorPool, DynamicMessage, SerializeOptions};
-    let pool = DescriptorPool::decode(DESCRIPTORS).ok()?;
+    let pool = DescriptorPool::decode(descriptors).ok()?;
     let descriptor = pool.get_message_by_name(name)?;
     let message = DynamicMessage::decode(descriptor, payload).ok()?;
     let options = SerializeOptions::new().use_proto_field_name(true);

@@ -14,6 +14,16 @@ enum SimulatorArg {
     SslSim,
     /// grSim's own packets.
     Grsim,
+    /// FIRASim (VSS): Environment in, wheel speeds out.
+    Firasim,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SideArg {
+    /// The -x half.
+    Negative,
+    /// The +x half.
+    Positive,
 }
 
 #[derive(Args)]
@@ -22,9 +32,11 @@ pub struct PlayArgs {
     team: String,
     #[command(flatten)]
     brain: TeamArgs,
-    /// SSL vision (SSL_WrapperPacket), multicast group or unicast address to bind.
-    #[arg(long, default_value = "224.5.23.2:10006")]
-    vision: SocketAddr,
+    /// SSL vision (SSL_WrapperPacket), or FIRASim's Environment with `--simulator
+    /// firasim`: multicast group or unicast address to bind (default 224.5.23.2:10006,
+    /// FIRASim's 224.0.0.1:10002).
+    #[arg(long)]
+    vision: Option<SocketAddr>,
     /// The game controller's Referee stream; without one, plays as after FORCE_START.
     #[arg(long)]
     referee: Option<SocketAddr>,
@@ -36,6 +48,17 @@ pub struct PlayArgs {
     /// The field until the vision's geometry says otherwise.
     #[arg(long, default_value = "robocup97", value_parser = field_names())]
     field: String,
+    /// VSSReferee's commands (FIRASim only; 224.5.23.2:10003 when no ADDR is given): obey
+    /// STOP, HALT, GAME_ON and answer restarts with placements.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "224.5.23.2:10003")]
+    vss_referee: Option<SocketAddr>,
+    /// Where placements for VSSReferee go.
+    #[arg(long, default_value = "224.5.23.2:10004")]
+    vss_placement: SocketAddr,
+    /// The half the team defends (FIRASim; default: where its robots stand at the first
+    /// frame).
+    #[arg(long, value_enum)]
+    defend: Option<SideArg>,
     /// Stop after this many seconds of vision time.
     #[arg(long, value_parser = parse_duration)]
     duration: Option<f64>,
@@ -63,7 +86,11 @@ pub fn run(args: PlayArgs) -> ExitCode {
     let simulator = match args.simulator {
         SimulatorArg::SslSim => SimulatorKind::SslSim,
         SimulatorArg::Grsim => SimulatorKind::Grsim,
+        SimulatorArg::Firasim => return run_firasim(args, field, options, team),
     };
+    if args.vss_referee.is_some() || args.defend.is_some() {
+        return fail("--vss-referee and --defend are for --simulator firasim", 2);
+    }
     let default_port = match (simulator, team) {
         (SimulatorKind::Grsim, _) => 20011,
         (_, TeamColor::Blue) => 10301,
@@ -76,7 +103,9 @@ pub fn run(args: PlayArgs) -> ExitCode {
         team,
         team_name: args.brain.team_name,
         options,
-        vision: args.vision,
+        vision: args
+            .vision
+            .unwrap_or(SocketAddr::from(([224, 5, 23, 2], 10006))),
         referee: args.referee,
         commands: args
             .commands
@@ -96,6 +125,59 @@ pub fn run(args: PlayArgs) -> ExitCode {
                 println!(
                     "{} vision packets ({:.1} Hz), {} referee packets, {} robot commands sent, field {}",
                     report.vision_packets, report.vision_rate_hz, report.referee_packets, report.commands_sent, report.field
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(e, 2),
+    }
+}
+
+/// `play --simulator firasim`: a VSS team in FIRASim, under VSSReferee when asked.
+fn run_firasim(
+    args: PlayArgs,
+    field: field::FieldProfile,
+    options: team::TeamOptions,
+    team: TeamColor,
+) -> ExitCode {
+    use vss_bridge::play::{PlayConfig, Side};
+    if args.referee.is_some() || args.view.is_some() {
+        return fail("--referee and --view are for SSL simulators (VSS: --vss-referee)", 2);
+    }
+    let default = |addr: &str| addr.parse::<SocketAddr>().ok();
+    let (Some(environment), Some(commands)) = (
+        args.vision.or(default(vss::net::defaults::ENVIRONMENT)),
+        args.commands.or(default(vss::net::defaults::COMMANDS)),
+    ) else {
+        return fail("bad default address", 2);
+    };
+    if args.vss_referee.is_none() {
+        eprintln!("no referee (--vss-referee): playing throughout");
+    }
+    let config = PlayConfig {
+        team,
+        team_name: args.brain.team_name,
+        options,
+        environment,
+        commands,
+        referee: args.vss_referee.map(|r| (r, args.vss_placement)),
+        defend: args.defend.map(|side| match side {
+            SideArg::Negative => Side::Negative,
+            SideArg::Positive => Side::Positive,
+        }),
+        field,
+        duration: args.duration,
+        timeout: std::time::Duration::from_secs(5),
+        interface: args.interface,
+    };
+    match vss_bridge::play::play(&config) {
+        Ok(report) => {
+            if args.json {
+                println!("{}", serde_json::to_string(&report).unwrap_or_default());
+            } else {
+                println!(
+                    "{} environments, {} referee commands, {} placements, {} wheel commands sent, field {}, goals {} - {}",
+                    report.environments, report.referee_commands, report.placements_sent, report.commands_sent, report.field, report.goals[0], report.goals[1]
                 );
             }
             ExitCode::SUCCESS

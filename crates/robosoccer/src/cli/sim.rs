@@ -11,6 +11,10 @@ pub struct SimArgs {
     /// Serve: publish SSL vision and referee, take RobotControl (required: the only mode).
     #[arg(long, required = true)]
     serve: bool,
+    /// The protocol served: SSL (vision, referee, simulation protocol, grSim packets) or
+    /// FIRASim's (Environment out, Packet in).
+    #[arg(long, value_enum, default_value = "ssl")]
+    protocol: Protocol,
     #[arg(long, default_value = "robocup97", value_parser = field_names())]
     field: String,
     #[arg(long, default_value_t = 1, value_parser = parse_seed)]
@@ -35,6 +39,12 @@ pub struct SimArgs {
     /// Where grSim packets (commands, replacements) are received.
     #[arg(long, default_value = "127.0.0.1:20011")]
     grsim: SocketAddr,
+    /// FIRASim: where each Environment goes, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "224.0.0.1:10002")]
+    environment_to: Vec<SocketAddr>,
+    /// FIRASim: where Packets (wheel commands, replacements) are received.
+    #[arg(long, default_value = "0.0.0.0:20011")]
+    packets: SocketAddr,
     /// Simulated seconds per wall second.
     #[arg(long, default_value_t = 1.0, value_parser = parse_positive)]
     speed: f64,
@@ -53,6 +63,12 @@ pub struct SimArgs {
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Protocol {
+    Ssl,
+    Firasim,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum ServeVision {
     Detections,
     Camera,
@@ -63,6 +79,9 @@ pub fn run(args: SimArgs) -> ExitCode {
         Ok(f) => f,
         Err(e) => return fail(e, 2),
     };
+    if args.protocol == Protocol::Firasim {
+        return serve_firasim(args, field);
+    }
     let config = ssl_bridge::serve::ServeConfig {
         field,
         seed: args.seed,
@@ -86,6 +105,37 @@ pub fn run(args: SimArgs) -> ExitCode {
                 println!(
                     "served {} frames; blue {} - {} yellow; commands applied: blue {}, yellow {}; {} bad datagrams",
                     report.frames, report.score[0], report.score[1], report.commands[0], report.commands[1], report.bad_datagrams
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(e, 2),
+    }
+}
+
+/// `sim --serve --protocol firasim`: our simulator as a drop-in FIRASim.
+fn serve_firasim(args: SimArgs, field: field::FieldProfile) -> ExitCode {
+    if args.vision == ServeVision::Camera {
+        return fail("--vision camera is for the SSL protocol", 2);
+    }
+    let config = vss_bridge::serve::ServeConfig {
+        field,
+        seed: args.seed,
+        environment_to: args.environment_to,
+        commands: args.packets,
+        speed: args.speed,
+        lockstep: args.lockstep,
+        duration: args.duration,
+        interface: args.interface,
+    };
+    match vss_bridge::serve::serve(&config) {
+        Ok(report) => {
+            if args.json {
+                println!("{}", serde_json::to_string(&report).unwrap_or_default());
+            } else {
+                println!(
+                    "served {} steps ({:.0} a second); blue {} - {} yellow; wheel commands: blue {}, yellow {}; {} replacements, {} bad datagrams",
+                    report.steps, report.steps_per_second, report.goals[0], report.goals[1], report.commands[0], report.commands[1], report.replacements, report.bad_datagrams
                 );
             }
             ExitCode::SUCCESS

@@ -1,0 +1,108 @@
+//! Our FIRASim and two FIRASim clients over loopback (unicast): `serve` in lock-step and
+//! two `play` teams (blue cmunited, yellow chaser) for a simulated minute.
+
+use field::{FieldProfile, TeamColor};
+use std::net::{SocketAddr, UdpSocket};
+use std::time::Duration;
+use vss_bridge::{play, serve};
+
+fn free_addr() -> SocketAddr {
+    UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+}
+
+fn client(
+    team: TeamColor,
+    name: &str,
+    environment: SocketAddr,
+    commands: SocketAddr,
+) -> play::PlayConfig {
+    play::PlayConfig {
+        team,
+        team_name: name.to_string(),
+        options: team::TeamOptions::default(),
+        environment,
+        commands,
+        referee: None,
+        defend: None,
+        field: FieldProfile::Robocup97,
+        duration: None,
+        timeout: Duration::from_secs(2),
+        interface: None,
+    }
+}
+
+#[test]
+fn two_clients_play_a_minute_through_our_firasim_in_lockstep() {
+    let field = FieldProfile::ALL
+        .into_iter()
+        .min_by(|a, b| {
+            a.profile()
+                .field
+                .length
+                .total_cmp(&b.profile().field.length)
+        })
+        .unwrap();
+    let (eb, ey, packets) = (free_addr(), free_addr(), free_addr());
+    let blue = client(TeamColor::Blue, "cmunited", eb, packets);
+    let yellow = client(TeamColor::Yellow, "chaser", ey, packets);
+    let blue = std::thread::spawn(move || play::play(&blue));
+    let yellow = std::thread::spawn(move || play::play(&yellow));
+    std::thread::sleep(Duration::from_millis(300));
+    let served = serve::serve(&serve::ServeConfig {
+        field,
+        seed: 3,
+        environment_to: vec![eb, ey],
+        commands: packets,
+        speed: 1.0,
+        lockstep: true,
+        duration: Some(60.0),
+        interface: None,
+    })
+    .unwrap();
+    // For docs/vss.md (speed is not asserted): lock-step steps a second with two clients.
+    println!(
+        "lock-step with two play clients: {:.0} steps a second",
+        served.steps_per_second
+    );
+    let blue = blue.join().unwrap().unwrap();
+    let yellow = yellow.join().unwrap().unwrap();
+    assert_eq!(served.steps, 3750, "{served:?}");
+    let n = field.profile().robots_per_team as u64;
+    for (i, c) in [&blue, &yellow].into_iter().enumerate() {
+        assert!(c.environments >= 3700, "{c:?}");
+        assert_eq!(c.field, field.name());
+        assert!(served.commands[i] >= n * 3700, "{served:?}");
+        assert!(served.distance_m[i] > 20.0, "{served:?}");
+    }
+    assert_eq!((blue.defended, yellow.defended), (-1.0, 1.0));
+    assert!(served.goals[0] + served.goals[1] > 0, "{served:?}");
+    assert_eq!(blue.goals, served.goals);
+    assert_eq!(yellow.goals, [served.goals[1], served.goals[0]]);
+    assert_eq!(served.bad_datagrams, 0);
+}
+
+#[test]
+fn lockstep_with_nobody_heard_never_waits() {
+    let served = serve::serve(&serve::ServeConfig {
+        field: FieldProfile::Vss3v3,
+        seed: 3,
+        environment_to: vec![free_addr()],
+        commands: free_addr(),
+        speed: 1.0,
+        lockstep: true,
+        duration: Some(60.0),
+        interface: None,
+    })
+    .unwrap();
+    // Nobody sent commands: each of the 3750 steps went ahead at once (at 200 ms a wait
+    // the minute would take 750 s).
+    assert_eq!(served.steps, 3750);
+    assert_eq!(served.commands, [0, 0]);
+    println!(
+        "lock-step alone: {:.0} steps a second",
+        served.steps_per_second
+    );
+}
