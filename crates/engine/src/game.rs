@@ -87,7 +87,7 @@ pub enum MatchError {
     UnknownTeam(#[from] UnknownTeam),
     #[error("duration must be a positive number of seconds, not {0}")]
     BadDuration(f64),
-    #[error("camera perception sees the robocup97 field only (one 640x480 camera), not {0}")]
+    #[error("camera perception needs a field one 640x480 camera sees whole (robocup97, vss-3v3, vss-5v5), not {0}")]
     CameraField(FieldProfile),
     #[error("{0}")]
     Agents(String),
@@ -142,7 +142,7 @@ impl Match {
         if !(duration.is_finite() && duration > 0.0) {
             return Err(MatchError::BadDuration(duration));
         }
-        if config.perception == Perception::Camera && config.field != FieldProfile::Robocup97 {
+        if config.perception == Perception::Camera && config.field.profile().camera.is_none() {
             return Err(MatchError::CameraField(config.field));
         }
         let teams = [
@@ -223,7 +223,8 @@ impl Match {
             )?);
         }
         if game.config.perception == Perception::Camera {
-            let vision_config = vision::VisionConfig::default();
+            let vision_config = vision::VisionConfig::for_profile(&game.profile)
+                .ok_or(MatchError::CameraField(game.config.field))?;
             let renderer = sim::Renderer::new(
                 &game.profile,
                 vision_config.camera,

@@ -1,4 +1,5 @@
-//! `robosoccer play`: a team as an SSL client of a simulator or a real field.
+//! `robosoccer play`: a team as an SSL client of a simulator or a real field, or as a
+//! FIRASim client (VSS).
 
 use super::args::{field_names, field_profile, parse_duration, team_color, team_colors, TeamArgs};
 use super::{announce, fail};
@@ -45,9 +46,10 @@ pub struct PlayArgs {
     commands: Option<SocketAddr>,
     #[arg(long, value_enum, default_value = "ssl-sim")]
     simulator: SimulatorArg,
-    /// The field until the vision's geometry says otherwise.
-    #[arg(long, default_value = "robocup97", value_parser = field_names())]
-    field: String,
+    /// The field until the vision's geometry (FIRASim: its Field message) says otherwise
+    /// (default robocup97; vss-3v3 with `--simulator firasim`).
+    #[arg(long, value_parser = field_names())]
+    field: Option<String>,
     /// VSSReferee's commands (FIRASim only; 224.5.23.2:10003 when no ADDR is given): obey
     /// STOP, HALT, GAME_ON and answer restarts with placements.
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "224.5.23.2:10003")]
@@ -78,7 +80,11 @@ pub struct PlayArgs {
 }
 
 pub fn run(args: PlayArgs) -> ExitCode {
-    let field = match field_profile(&args.field) {
+    let default_field = match args.simulator {
+        SimulatorArg::Firasim => "vss-3v3",
+        _ => "robocup97",
+    };
+    let field = match field_profile(args.field.as_deref().unwrap_or(default_field)) {
         Ok(f) => f,
         Err(e) => return fail(e, 2),
     };
@@ -156,7 +162,10 @@ fn run_firasim(
 ) -> ExitCode {
     use vss_bridge::play::{PlayConfig, Side};
     if args.referee.is_some() || args.view.is_some() {
-        return fail("--referee and --view are for SSL simulators (VSS: --vss-referee)", 2);
+        return fail(
+            "--referee and --view are for SSL simulators (VSS: --vss-referee)",
+            2,
+        );
     }
     let default = |addr: &str| addr.parse::<SocketAddr>().ok();
     let (Some(environment), Some(commands)) = (
