@@ -637,6 +637,29 @@ impl CmunitedBrain {
         self.drive(me, pose, point, None, obstacles, true)
     }
 
+    /// True when this robot supports the active one (`support_team_size`): it is the
+    /// inactive field robot nearest the ball.
+    fn supports(&self, world: &WorldModel, ball: &BallEstimate, plan: &Plan) -> bool {
+        let size = self.tactics().support_team_size;
+        if size == 0 || self.roles.positions.len() < size {
+            return false;
+        }
+        let candidate = |n: usize| {
+            self.class(n) != Some(PositionClass::Goalkeeper)
+                && plan.modes.get(n).copied().unwrap_or(Mode::Inactive) == Mode::Inactive
+        };
+        let nearest = world
+            .ours
+            .iter()
+            .filter(|r| candidate(r.id.number as usize))
+            .min_by(|a, b| {
+                let da = (a.position - ball.position).norm();
+                let db = (b.position - ball.position).norm();
+                da.total_cmp(&db)
+            });
+        nearest.is_some_and(|r| r.id.number as usize == self.number)
+    }
+
     fn inactive(
         &mut self,
         me: &RobotEstimate,
@@ -748,6 +771,10 @@ impl Brain for CmunitedBrain {
                     && ball.position.x < -self.field.half_length() + self.tactics().jam_depth =>
             {
                 self.thought.mode = Some("defending".into());
+                self.active(&world, &me, &pose, &ball, None, &obstacles)
+            }
+            Mode::Inactive if self.supports(&world, &ball, &plan) => {
+                self.thought.mode = Some("supporting".into());
                 self.active(&world, &me, &pose, &ball, None, &obstacles)
             }
             Mode::Inactive => self.inactive(&me, &pose, &ball, &obstacles),
@@ -988,6 +1015,62 @@ mod tests {
             brain.thought().unwrap_or_default().mode.as_deref(),
             Some("kickoff")
         );
+    }
+
+    #[test]
+    fn in_six_a_side_the_nearest_inactive_field_robot_supports_the_active_one() {
+        let profile = FieldProfile::SslB.profile();
+        let Some(agreement) = LockerRoom::cmunited97().for_team(6) else {
+            panic!("the shipped agreement has six-a-side formations");
+        };
+        // The ball ahead of robot 4; robot 5 a little farther; the rest far back.
+        let spots = [
+            Vec2::new(-4400.0, 0.0),
+            Vec2::new(-3000.0, 500.0),
+            Vec2::new(-3000.0, -500.0),
+            Vec2::new(-2000.0, 0.0),
+            Vec2::new(900.0, 0.0),
+            Vec2::new(1000.0, 700.0),
+        ];
+        let mut model = world(
+            Vec2::new(1200.0, 0.0),
+            &spots,
+            tracking::Situation::default(),
+        );
+        model.field = profile.field;
+        let modes: Vec<Option<String>> = (0..6)
+            .map(|n| {
+                let mut brain = CmunitedBrain::new(n, agreement.clone(), Ablations::NONE, &profile);
+                brain.decide(&model);
+                brain.thought().unwrap_or_default().mode
+            })
+            .collect();
+        assert_eq!(modes[4].as_deref(), Some("active"), "{modes:?}");
+        let supporting = modes
+            .iter()
+            .filter(|m| m.as_deref() == Some("supporting"))
+            .count();
+        assert_eq!(supporting, 1, "{modes:?}");
+        assert_ne!(
+            modes[0].as_deref(),
+            Some("supporting"),
+            "the goalkeeper stays"
+        );
+        // Five a side (the paper's team) has no supporter.
+        let five = FieldProfile::Robocup97.profile();
+        let model = world(
+            Vec2::new(700.0, 0.0),
+            &LINEUP,
+            tracking::Situation::default(),
+        );
+        for n in 0..5 {
+            let mut brain = CmunitedBrain::new(n, LockerRoom::cmunited97(), Ablations::NONE, &five);
+            brain.decide(&model);
+            assert_ne!(
+                brain.thought().unwrap_or_default().mode.as_deref(),
+                Some("supporting")
+            );
+        }
     }
 
     fn test_brain(profile: &Profile) -> CmunitedBrain {

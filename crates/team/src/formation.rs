@@ -117,6 +117,10 @@ pub struct Tactics {
     pub tackle_sideways: f64,
     /// An opponent within this gap of the ball (edge to edge, mm) counts as dribbling it.
     pub tackle_reach: f64,
+    /// In teams of at least this many robots (the SSL fields), the field robot nearest
+    /// the ball after the active one goes for it too, as a supporter: on a large field
+    /// one robot alone loses the ball to a crowd (0: never).
+    pub support_team_size: usize,
 }
 
 impl Default for Tactics {
@@ -139,6 +143,7 @@ impl Default for Tactics {
             min_pass_gain: 500.0,
             tackle_sideways: 1000.0,
             tackle_reach: 40.0,
+            support_team_size: 6,
         }
     }
 }
