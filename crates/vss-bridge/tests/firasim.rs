@@ -14,30 +14,43 @@ use vss_bridge::play;
 
 const INSIDE: &str = "ROBOSOCCER_VSS_IN_NAMESPACE";
 
+/// True inside the test's private network namespace (multicast routed over its
+/// loopback). Outside, re-runs the test `name` in one and returns false (the outer run
+/// passes when the inner one does), or says why none can be made.
+fn in_namespace(name: &str) -> bool {
+    if std::env::var(INSIDE).is_ok() {
+        return true;
+    }
+    let probe = Command::new("unshare").args(["-n", "-r", "true"]).output();
+    if !probe.is_ok_and(|o| o.status.success()) {
+        println!("skipped: cannot create a network namespace (unshare -n -r)");
+        return false;
+    }
+    let me = std::env::current_exe().unwrap();
+    let script = format!(
+        "set -e; ip link set lo up; ip link set lo multicast on; \
+         ip route add 224.0.0.0/4 dev lo; exec {} --exact {name} --nocapture",
+        me.display()
+    );
+    let status = Command::new("unshare")
+        .args(["-n", "-r", "sh", "-c", &script])
+        .env(INSIDE, "1")
+        .status()
+        .unwrap();
+    assert!(
+        status.success(),
+        "{name} failed inside its network namespace"
+    );
+    false
+}
+
 #[test]
 fn play_against_firasim_in_a_network_namespace() {
     let Ok(firasim) = std::env::var("FIRASIM_BIN") else {
         println!("skipped: FIRASIM_BIN is not set (a FIRASim binary to play against)");
         return;
     };
-    if std::env::var(INSIDE).is_err() {
-        let probe = Command::new("unshare").args(["-n", "-r", "true"]).output();
-        if !probe.is_ok_and(|o| o.status.success()) {
-            println!("skipped: cannot create a network namespace (unshare -n -r)");
-            return;
-        }
-        let me = std::env::current_exe().unwrap();
-        let script = format!(
-            "set -e; ip link set lo up; ip link set lo multicast on; \
-             ip route add 224.0.0.0/4 dev lo; exec {} --exact play_against_firasim_in_a_network_namespace --nocapture",
-            me.display()
-        );
-        let status = Command::new("unshare")
-            .args(["-n", "-r", "sh", "-c", &script])
-            .env(INSIDE, "1")
-            .status()
-            .unwrap();
-        assert!(status.success());
+    if !in_namespace("play_against_firasim_in_a_network_namespace") {
         return;
     }
     let seconds: f64 = std::env::var("VSS_GAME_SECONDS")
@@ -116,24 +129,7 @@ fn a_foreign_firasim_client_plays_on_our_server() {
         println!("skipped: VSS_CLIENT_CMD is not set (a FIRASim client to serve)");
         return;
     };
-    if std::env::var(INSIDE).is_err() {
-        let probe = Command::new("unshare").args(["-n", "-r", "true"]).output();
-        if !probe.is_ok_and(|o| o.status.success()) {
-            println!("skipped: cannot create a network namespace (unshare -n -r)");
-            return;
-        }
-        let me = std::env::current_exe().unwrap();
-        let script = format!(
-            "set -e; ip link set lo up; ip link set lo multicast on; \
-             ip route add 224.0.0.0/4 dev lo; exec {} --exact a_foreign_firasim_client_plays_on_our_server --nocapture",
-            me.display()
-        );
-        let status = Command::new("unshare")
-            .args(["-n", "-r", "sh", "-c", &script])
-            .env(INSIDE, "1")
-            .status()
-            .unwrap();
-        assert!(status.success());
+    if !in_namespace("a_foreign_firasim_client_plays_on_our_server") {
         return;
     }
     let defaults = |s: &str| s.parse::<SocketAddr>().unwrap();
