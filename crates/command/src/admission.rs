@@ -149,6 +149,11 @@ impl Admission {
 /// robot still turns the way it was asked to).
 pub fn clamp(command: RobotCommand, model: &RobotModel) -> RobotCommand {
     let (left, right) = command.wheel_speeds(model.wheel_base);
+    if !(left.is_finite() && right.is_finite()) {
+        // Finite but so large that the wheel speeds overflow (found by fuzzing: the
+        // scaling below made NaN of them): no direction to keep, the robot stops.
+        return RobotCommand::STOP;
+    }
     let top = model.top_speed;
     let k = (top / left.abs().max(right.abs()).max(1e-9)).min(1.0);
     RobotCommand::Wheels {

@@ -199,6 +199,17 @@ impl AgentServer {
         let mut events = Vec::new();
         let started = Instant::now();
         let mut last_send: Option<Instant> = None;
+        // Absent agents get each frame's world model too, so that they can come back
+        // (also when every agent is absent and nobody is waited for).
+        let absent: Vec<RobotId> = self
+            .absent
+            .iter()
+            .copied()
+            .filter(|r| self.addresses.contains_key(r))
+            .collect();
+        for robot in absent {
+            self.send_world(robot, frame, &payloads)?;
+        }
         loop {
             let waiting: Vec<RobotId> = self
                 .robots
@@ -215,13 +226,6 @@ impl AgentServer {
             if last_send.is_none_or(|s| s.elapsed() >= self.config.resend_every) {
                 for robot in &waiting {
                     self.send_world(*robot, frame, &payloads)?;
-                }
-                // Absent agents get the world model too, so that they can come back.
-                let absent: Vec<RobotId> = self.absent.iter().copied().collect();
-                if last_send.is_none() {
-                    for robot in absent {
-                        self.send_world(robot, frame, &payloads)?;
-                    }
                 }
                 last_send = Some(Instant::now());
             }

@@ -60,6 +60,8 @@ pub struct MatchConfig {
     /// Where the brains run: in this process, or one process per robot behind the
     /// command server.
     pub agents: Agents,
+    /// Faults injected into the home team's camera feed, radio and brains (`--faults`).
+    pub faults: faults::FaultSpec,
 }
 
 impl Default for MatchConfig {
@@ -77,6 +79,7 @@ impl Default for MatchConfig {
             association: Association::Gated,
             teams: Default::default(),
             agents: Agents::InProcess,
+            faults: faults::FaultSpec::default(),
         }
     }
 }
@@ -91,6 +94,8 @@ pub enum MatchError {
     CameraField(FieldProfile),
     #[error("{0}")]
     Agents(String),
+    #[error("--faults: {0}")]
+    Faults(String),
 }
 
 impl From<AgentError> for MatchError {
@@ -133,7 +138,32 @@ pub struct Match {
     camera_frame: Option<CameraFrame>,
     /// A robot driven from outside (the joystick), and its command.
     driven: Option<(RobotId, RobotCommand)>,
+    /// The faults struck on the home team (`--faults`), and how its tracker came back.
+    injector: Option<faults::Injector>,
+    recoveries: Vec<Recovery>,
 }
+
+/// How long after a camera fault ended the home team's tracker had found the ball and
+/// every robot again (a track within [`RECOVERED_MM`] of each), and had every robot under
+/// its right number again. The paper's vision sees identical robots (Section 3.2): after
+/// a long enough blackout two of ours may come back swapped, until the next kick-off
+/// places them where the tracker knows them to be.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Recovery {
+    pub fault: String,
+    pub ended_s: f64,
+    /// Seconds from the end of the fault until the ball and every robot had a track
+    /// (of the robot's team) on them. `None`: not within [`RECOVERY_WINDOW_S`].
+    pub found_after_s: Option<f64>,
+    /// Seconds until, also, each of our robots was tracked under its own number (the
+    /// opponents' numbers are the tracker's own labels). `None`: not within the window.
+    pub identified_after_s: Option<f64>,
+}
+
+/// A track this close to the truth has found its object again.
+pub const RECOVERED_MM: f64 = 100.0;
+/// How long a recovery is waited for.
+pub const RECOVERY_WINDOW_S: f64 = 10.0;
 
 impl Match {
     pub fn new(config: MatchConfig) -> Result<Match, MatchError> {
@@ -145,11 +175,27 @@ impl Match {
         if config.perception == Perception::Camera && config.field.profile().camera.is_none() {
             return Err(MatchError::CameraField(config.field));
         }
+        if config.perception == Perception::Truth && config.faults.strikes_vision() {
+            return Err(MatchError::Faults(
+                "camera faults need a camera feed (--perception detections or camera), not truth"
+                    .into(),
+            ));
+        }
         let teams = [
             team_by_name(&config.home, &config.teams[0])?,
             team_by_name(&config.away, &config.teams[1])?,
         ];
         let frames = [teams[0].frames(&profile), teams[1].frames(&profile)];
+        if let Some(robot) = config
+            .faults
+            .robots()
+            .find(|&n| n as usize >= frames[0].len())
+        {
+            return Err(MatchError::Faults(format!(
+                "robot {robot} is not in the home team (robots 0 to {})",
+                frames[0].len().saturating_sub(1)
+            )));
+        }
         // Independent streams for physics and perception, both from the one seed.
         let sim = Simulator::new(&profile, [&frames[0], &frames[1]], config.sim, config.seed);
         let perception_rng = ChaCha8Rng::seed_from_u64(config.seed ^ 0x5eed_0fc0_ffee);
@@ -196,7 +242,26 @@ impl Match {
             models: None,
             camera_frame: None,
             driven: None,
+            injector: None,
+            recoveries: Vec::new(),
         };
+        if !game.config.faults.is_empty() {
+            let spec = game.config.faults.clone();
+            game.recoveries = spec
+                .faults
+                .iter()
+                .filter(|f| f.strikes_vision())
+                .filter_map(|f| {
+                    f.ends().map(|ended_s| Recovery {
+                        fault: f.to_string(),
+                        ended_s,
+                        found_after_s: None,
+                        identified_after_s: None,
+                    })
+                })
+                .collect();
+            game.injector = Some(faults::Injector::new(spec, game.config.seed));
+        }
         if game.config.agents != Agents::InProcess {
             let mut specs = Vec::new();
             for color in TeamColor::BOTH {
@@ -285,6 +350,9 @@ impl Match {
             for tracker in &mut self.trackers {
                 tracker.reset(state.t, &poses, Some(state.ball.position));
             }
+            if let Some(injector) = &mut self.injector {
+                injector.restart();
+            }
         }
         let models: [WorldModel; 2] = match self.config.perception {
             Perception::Truth => TeamColor::BOTH.map(|c| {
@@ -317,10 +385,25 @@ impl Match {
                 };
                 let signs = TeamColor::BOTH.map(|c| self.referee.attack_sign(c));
                 let [blue, yellow] = &mut self.trackers;
-                let models = [
-                    blue.update(&frame, signs[0]),
-                    yellow.update(&frame, signs[1]),
-                ];
+                let home = match &mut self.injector {
+                    None => blue.update(&frame, signs[0]),
+                    // The home team's feed goes through the faults: a frame lost or still
+                    // on its way leaves the team deciding on what it last knew.
+                    Some(injector) => match injector.perceive(frame.clone()) {
+                        Some(arrived) => blue.update(&arrived, signs[0]),
+                        None => match &self.models {
+                            Some(last) => last[0].clone(),
+                            None => blue.update(
+                                &DetectionFrame {
+                                    t: frame.t,
+                                    ..Default::default()
+                                },
+                                signs[0],
+                            ),
+                        },
+                    },
+                };
+                let models = [home, yellow.update(&frame, signs[1])];
                 for (audit, model) in self.audits.iter_mut().zip(&models) {
                     audit.observe(model, &state);
                 }
@@ -337,6 +420,7 @@ impl Match {
             };
         }
         self.frame += 1;
+        self.strike_brains(state.t);
         let mut decided: Vec<(RobotId, RobotCommand)> = Vec::new();
         let mut team_events: Vec<(TeamColor, TeamEvent)> = Vec::new();
         match &mut self.agents {
@@ -378,6 +462,17 @@ impl Match {
                 }
             }
         }
+        if let Some(injector) = &mut self.injector {
+            // The home team's radio: lost commands and dead robots; a robot that hears
+            // nothing holds its last command until its command timeout stops it.
+            let (mut home, away): (Vec<_>, Vec<_>) = decided
+                .into_iter()
+                .partition(|(id, _)| id.team == TeamColor::Blue);
+            injector.deliver(state.t, &mut home);
+            decided = home;
+            decided.extend(away);
+        }
+        self.watch_recovery(&models[0], &state);
         self.models = Some(models);
         for (id, command) in decided {
             if self.sim.command(id, command).is_err() {
@@ -435,6 +530,83 @@ impl Match {
     /// instead of its brain's (`None` gives it back).
     pub fn drive(&mut self, robot: Option<(RobotId, RobotCommand)>) {
         self.driven = robot;
+    }
+
+    /// Crashes the home brains whose time has come and starts them again, memory lost:
+    /// a fresh brain in this process, or the agent process killed and spawned again.
+    fn strike_brains(&mut self, t: f64) {
+        let Some(injector) = &mut self.injector else {
+            return;
+        };
+        for number in injector.crashes_due(t) {
+            let robot = RobotId::new(TeamColor::Blue, number);
+            match &mut self.agents {
+                None => {
+                    if let Some(brain) = self.brains[0].get_mut(number as usize) {
+                        *brain = self.teams[0].brain(number, &self.profile);
+                    }
+                }
+                Some(agents) => {
+                    agents.kill(robot);
+                    // A brain that cannot start again stays dead: its robot times out.
+                    if agents.spawn(robot).is_err() {
+                        self.server_errors += 1;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Notes when the home tracker, after a camera fault ended, has found the ball and
+    /// every robot again, and when every robot is under its right number again.
+    fn watch_recovery(&mut self, model: &WorldModel, state: &WorldState) {
+        let t = state.t;
+        let watching = |r: &Recovery| {
+            r.identified_after_s.is_none() && t >= r.ended_s && t <= r.ended_s + RECOVERY_WINDOW_S
+        };
+        if !self.recoveries.iter().any(watching) {
+            return;
+        }
+        let near = |a: field::Vec2, b: field::Vec2| (a - b).norm() <= RECOVERED_MM;
+        let tracks = || model.ours.iter().chain(&model.opponents);
+        let ball = model
+            .ball
+            .as_ref()
+            .is_some_and(|b| near(b.position, state.ball.position));
+        let found = ball
+            && state.robots.iter().all(|truth| {
+                tracks()
+                    .any(|r| r.id.team == truth.id.team && near(r.position, truth.pose.position))
+            });
+        let identified = found
+            && state
+                .robots
+                .iter()
+                .filter(|truth| truth.id.team == model.team)
+                .all(|truth| {
+                    model
+                        .ours
+                        .iter()
+                        .any(|r| r.id == truth.id && near(r.position, truth.pose.position))
+                });
+        for r in self.recoveries.iter_mut().filter(|r| watching(r)) {
+            if found && r.found_after_s.is_none() {
+                r.found_after_s = Some(t - r.ended_s);
+            }
+            if identified {
+                r.identified_after_s = Some(t - r.ended_s);
+            }
+        }
+    }
+
+    /// What the faults injected (`None` without `--faults`).
+    pub fn fault_counts(&self) -> Option<faults::FaultCounts> {
+        self.injector.as_ref().map(|i| i.counts())
+    }
+
+    /// How the home tracker came back after each camera fault that ends.
+    pub fn recoveries(&self) -> &[Recovery] {
+        &self.recoveries
     }
 
     /// Records a team decision as a match event; a formation change also changes the

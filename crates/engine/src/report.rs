@@ -47,8 +47,19 @@ pub struct MatchReport {
     /// The command server's counters, when the brains ran as separate processes.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub command_server: Option<command::ServerStatus>,
+    /// What `--faults` injected into the home team's loop, and how its tracker came back.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub faults: Option<FaultsReport>,
     pub sim_time_s: f64,
     pub wall_time_s: f64,
+}
+
+/// The faults of a match (`--faults`): the spec, the counts, the recoveries.
+#[derive(Debug, Clone, Serialize)]
+pub struct FaultsReport {
+    pub spec: String,
+    pub injected: faults::FaultCounts,
+    pub recoveries: Vec<crate::game::Recovery>,
 }
 
 /// Serialises events with each team colour written as its side.
@@ -110,6 +121,11 @@ impl MatchReport {
                 }
             }),
             command_server: game.agents().map(|a| a.server.status()),
+            faults: game.fault_counts().map(|injected| FaultsReport {
+                spec: game.config().faults.to_spec(),
+                injected,
+                recoveries: game.recoveries().to_vec(),
+            }),
             sim_time_s: game.time(),
             wall_time_s,
         }

@@ -141,6 +141,41 @@ fn a_killed_brain_stops_its_robot_and_a_restarted_one_takes_it_back() {
 }
 
 #[test]
+fn every_fault_together_with_brains_as_processes_plays_to_the_end() {
+    // `--faults brain-crash` kills the agent process and spawns it again.
+    let report = robosoccer(&[
+        "match",
+        "--json",
+        "--duration",
+        "20",
+        "--agents",
+        "process",
+        "--faults",
+        "vision-dropout=0.3,blackout=2s@5s,jitter=10ms,latency-spike=200ms@9s,dead-robot=3@12s,radio-burst=0.5s/5s,brain-crash=2@3s",
+    ]);
+    assert_eq!(
+        report["sim_time_s"].as_f64().map(|t| t >= 20.0),
+        Some(true),
+        "{report}"
+    );
+    let injected = &report["faults"]["injected"];
+    assert_eq!(injected["brain_crashes"], 1, "{report}");
+    for count in [
+        "frames_lost",
+        "frames_blacked_out",
+        "frames_delayed",
+        "commands_lost",
+        "commands_to_dead",
+    ] {
+        assert!(injected[count].as_u64().unwrap() > 0, "{count}: {report}");
+    }
+    // The restarted brain came back: no robot is absent at the end.
+    let server = &report["command_server"];
+    assert!(server["accepted"].as_u64().unwrap() > 5000, "{server}");
+    assert_eq!(server["absent"].as_array().map(Vec::len), Some(0), "{server}");
+}
+
+#[test]
 fn a_fifth_of_the_datagrams_lost_and_the_match_still_completes() {
     let server = ServerConfig {
         drop_fraction: 0.2,

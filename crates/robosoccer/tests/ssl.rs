@@ -302,3 +302,78 @@ fn lockstep_serving_with_camera_vision_loses_no_frame_at_full_speed() {
         assert_eq!(report["vision_packets"], 299, "{report}");
     }
 }
+
+#[test]
+fn faults_on_a_served_simulator_lose_frames_and_blue_commands() {
+    use ssl::prost::Message;
+    let bin = env!("CARGO_BIN_EXE_robosoccer");
+    let vision = UdpSocket::bind("127.0.0.1:0").unwrap();
+    vision
+        .set_read_timeout(Some(std::time::Duration::from_secs(3)))
+        .unwrap();
+    let vision_to = vision.local_addr().unwrap().to_string();
+    let [cb, cy, control, grsim] = [0; 4].map(|_| format!("127.0.0.1:{}", free_port()));
+    let serve = Command::new(bin)
+        .args([
+            "sim",
+            "--serve",
+            "--duration",
+            "10",
+            "--speed",
+            "5",
+            "--faults",
+            "vision-dropout=0.5,blackout=1s@4s,radio-burst=1s/5s",
+            "--vision-to",
+            &vision_to,
+            "--referee-to",
+            &vision_to,
+            "--blue-control",
+            &cb,
+            "--yellow-control",
+            &cy,
+            "--simulator-control",
+            &control,
+            "--grsim",
+            &grsim,
+            "--json",
+        ])
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Count the vision packets (referee messages are on the same port: told apart by
+    // size, detection packets being the larger).
+    let mut packets = 0;
+    let mut buf = [0u8; 65_536];
+    while let Ok((n, _)) = vision.recv_from(&mut buf) {
+        if ssl::proto::SslWrapperPacket::decode(&buf[..n]).is_ok_and(|p| p.detection.is_some()) {
+            packets += 1;
+        }
+    }
+    let out = serve.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let served: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(served["frames"], 300);
+    let faults = &served["faults"];
+    let lost = faults["frames_lost"].as_u64().unwrap();
+    assert!((100..200).contains(&lost), "{served}");
+    assert!(
+        faults["frames_blacked_out"].as_u64().unwrap() > 0,
+        "{served}"
+    );
+    assert_eq!(served["vision_packets"].as_u64().unwrap(), 300 - lost);
+    assert_eq!(packets, 300 - lost, "{served}");
+    // A brain crash is no fault of a served simulator.
+    let refused = Command::new(bin)
+        .args([
+            "sim",
+            "--serve",
+            "--faults",
+            "brain-crash=1@1s",
+            "--duration",
+            "1",
+        ])
+        .output()
+        .unwrap();
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("brain-crash"));
+}

@@ -40,6 +40,9 @@ pub struct ServeConfig {
     /// Detections from the simulated camera and colour vision instead of truth + noise
     /// (robocup97 only).
     pub camera: bool,
+    /// Faults struck on the published vision and on blue's commands (`--faults`; no
+    /// `brain-crash`: the brains are not ours).
+    pub faults: faults::FaultSpec,
 }
 
 /// What `sim --serve` did.
@@ -56,6 +59,9 @@ pub struct ServeReport {
     pub score: [u32; 2],
     /// How far each team's robots travelled, metres.
     pub distance_m: [f64; 2],
+    /// What `--faults` injected.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub faults: Option<faults::FaultCounts>,
 }
 
 /// The SSL command for a robot of ours: local velocity forward and angular; the sideways
@@ -81,6 +87,17 @@ fn to_command(c: &proto::RobotCommand, heading: f64) -> Option<RobotCommand> {
 
 /// Serves until the match (or `duration`) is over.
 pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
+    if config
+        .faults
+        .faults
+        .iter()
+        .any(|f| matches!(f, faults::Fault::BrainCrash { .. }))
+    {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "--faults: brain-crash strikes our own brains (match, tournament), not a served simulator's clients",
+        ));
+    }
     let profile = config.field.profile();
     let n = profile.robots_per_team;
     let frames = vec![RobotFrame::Base; n];
@@ -138,6 +155,14 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
     let period = profile.frame_period();
     let mut buf = vec![0u8; 65_536];
     let mut last_positions: Vec<(RobotId, field::Vec2)> = Vec::new();
+    let mut injector = (!config.faults.is_empty())
+        .then(|| faults::Injector::new(config.faults.clone(), config.seed));
+    // Whether a command to robot `id` gets through the faults (blue's radio only).
+    let mut radio = |injector: &mut Option<faults::Injector>, t: f64, id: RobotId| match injector {
+        Some(injector) if id.team == TeamColor::Blue => injector.reaches(t, id.number),
+        _ => true,
+    };
+    let mut resets_seen = referee.resets();
     while !referee.is_finished(sim.time()) {
         let state = sim.state();
         // The simulator's own control: teleports and the speed.
@@ -226,6 +251,9 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
                         v: c.veltangent as f64 * 1000.0,
                         omega: c.velangular as f64,
                     };
+                    if !radio(&mut injector, state.t, id) {
+                        continue;
+                    }
                     if sim.command(id, command).is_ok() {
                         report.commands[team.index()] += 1;
                     }
@@ -282,6 +310,9 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
                 let mut errors = Vec::new();
                 for c in &message.robot_commands {
                     let id = RobotId::new(team, c.id.min(255) as u8);
+                    if !radio(&mut injector, state.t, id) {
+                        continue;
+                    }
                     let heading = state
                         .robots
                         .iter()
@@ -330,6 +361,22 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
             }
             None => perception::detect(&state, &profile.field, &config.noise, &mut rng),
         };
+        if referee.resets() != resets_seen {
+            resets_seen = referee.resets();
+            if let Some(injector) = &mut injector {
+                injector.restart();
+            }
+        }
+        // A frame lost or still on its way sends nothing this frame.
+        let frame = match &mut injector {
+            None => Some(frame),
+            Some(injector) => injector.perceive(frame),
+        };
+        let Some(frame) = frame else {
+            report.frames += 1;
+            pace(report.frames, paced_from, period, speed);
+            continue;
+        };
         let packet = proto::SslWrapperPacket {
             detection: Some(detection(&frame, report.frames as u32)),
             geometry: report.frames.is_multiple_of(30).then(|| geometry(&profile)),
@@ -348,19 +395,24 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
             }
         }
         report.frames += 1;
-        // Paced to the wall clock at the chosen speed.
-        let due = (report.frames - paced_from.1) as f64 * period / speed;
-        let ahead = due - paced_from.0.elapsed().as_secs_f64();
-        if ahead > 0.0 {
-            std::thread::sleep(Duration::from_secs_f64(ahead));
-        }
+        pace(report.frames, paced_from, period, speed);
     }
+    report.faults = injector.map(|i| i.counts());
     report.score = [
         referee.score(TeamColor::Blue),
         referee.score(TeamColor::Yellow),
     ];
     let _: &UdpSocket = &control[0];
     Ok(report)
+}
+
+/// Sleeps until frame `frames` is due on the wall clock at the chosen speed.
+fn pace(frames: u64, paced_from: (Instant, u64), period: f64, speed: f64) {
+    let due = (frames - paced_from.1) as f64 * period / speed;
+    let ahead = due - paced_from.0.elapsed().as_secs_f64();
+    if ahead > 0.0 {
+        std::thread::sleep(Duration::from_secs_f64(ahead));
+    }
 }
 
 /// SSL vision reads each robot's number off its pattern; our colour vision (the paper's)

@@ -76,7 +76,19 @@ impl<R: Read> LogReader<R> {
     /// Reads and checks the header.
     pub fn new(mut reader: R) -> Result<LogReader<R>, LogError> {
         let mut header = [0u8; 16];
-        if read_full(&mut reader, &mut header)? < 16 || &header[..12] != MAGIC {
+        let got = read_full(&mut reader, &mut header)?;
+        let mut expected = MAGIC.to_vec();
+        expected.extend_from_slice(&VERSION.to_be_bytes());
+        if got > 0 && got < 16 && header[..got] == expected[..got] {
+            // A writer killed inside its header: a log of no records, cut short.
+            return Ok(LogReader {
+                reader,
+                offset: got as u64,
+                done: true,
+                truncated: true,
+            });
+        }
+        if got < 16 || &header[..12] != MAGIC {
             return Err(LogError::NotALog);
         }
         let version = i32::from_be_bytes([header[12], header[13], header[14], header[15]]);
@@ -199,8 +211,10 @@ pub struct LogWriter<W: Write> {
 
 impl<W: Write> LogWriter<W> {
     pub fn new(mut writer: W) -> io::Result<LogWriter<W>> {
-        writer.write_all(MAGIC)?;
-        writer.write_all(&VERSION.to_be_bytes())?;
+        let mut header = MAGIC.to_vec();
+        header.extend_from_slice(&VERSION.to_be_bytes());
+        writer.write_all(&header)?;
+        writer.flush()?;
         Ok(LogWriter {
             writer,
             offsets: Vec::new(),
@@ -214,10 +228,14 @@ impl<W: Write> LogWriter<W> {
             .ok()
             .filter(|s| *s <= MAX_RECORD)
             .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "record too large"))?;
-        self.writer.write_all(&timestamp_ns.to_be_bytes())?;
-        self.writer.write_all(&kind.to_be_bytes())?;
-        self.writer.write_all(&size.to_be_bytes())?;
-        self.writer.write_all(payload)?;
+        // One write of the whole record: a writer killed between records leaves a file
+        // that ends on a record boundary (over an unbuffered file or a flushed one).
+        let mut record = Vec::with_capacity(16 + payload.len());
+        record.extend_from_slice(&timestamp_ns.to_be_bytes());
+        record.extend_from_slice(&kind.to_be_bytes());
+        record.extend_from_slice(&size.to_be_bytes());
+        record.extend_from_slice(payload);
+        self.writer.write_all(&record)?;
         self.offsets.push(self.offset);
         self.offset += 16 + payload.len() as u64;
         Ok(())
@@ -239,6 +257,12 @@ impl<W: Write> LogWriter<W> {
         self.writer.write_all(&payload)?;
         self.writer.flush()?;
         Ok(self.writer)
+    }
+
+    /// Hands what was written to the file (call after each record for a log that a
+    /// killed process leaves readable up to its last record).
+    pub fn flush(&mut self) -> io::Result<()> {
+        self.writer.flush()
     }
 
     pub fn finish(mut self) -> io::Result<W> {
@@ -290,6 +314,24 @@ mod tests {
                 assert_eq!(n, 0, "cut at {cut}");
             }
         }
+    }
+
+    #[test]
+    fn a_log_cut_inside_its_header_is_an_empty_log() {
+        let bytes = two_records();
+        for cut in 1..16 {
+            let mut reader = LogReader::new(&bytes[..cut]).unwrap();
+            assert!(reader.next_record().unwrap().is_none());
+            assert!(reader.truncated);
+        }
+        assert!(matches!(
+            LogReader::new(&b"SSL_"[..0]),
+            Err(LogError::NotALog)
+        ));
+        assert!(matches!(
+            LogReader::new(&b"SSX"[..]),
+            Err(LogError::NotALog)
+        ));
     }
 
     #[test]

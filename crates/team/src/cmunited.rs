@@ -711,6 +711,11 @@ impl Brain for CmunitedBrain {
         let Some(heading) = me.heading else {
             return RobotCommand::STOP;
         };
+        if me.confidence < self.tactics().stop_below_confidence {
+            // Unseen for a while (a blackout): stand still where it was last seen.
+            self.thought.mode = Some("lost".into());
+            return RobotCommand::STOP;
+        }
         let pose = Pose {
             position: me.position,
             heading,

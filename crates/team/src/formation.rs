@@ -121,6 +121,10 @@ pub struct Tactics {
     /// the ball after the active one goes for it too, as a supporter: on a large field
     /// one robot alone loses the ball to a crowd (0: never).
     pub support_team_size: usize,
+    /// A robot of ours held with less confidence than this stops (the tracker's
+    /// confidence falls by 0.8 a frame unseen: 0.1 is 11 frames). Lost in a blackout, a
+    /// robot driving on a stale pose goes anywhere and is harder to find again.
+    pub stop_below_confidence: f64,
 }
 
 impl Default for Tactics {
@@ -144,6 +148,7 @@ impl Default for Tactics {
             tackle_sideways: 1000.0,
             tackle_reach: 40.0,
             support_team_size: 6,
+            stop_below_confidence: 0.1,
         }
     }
 }

@@ -64,7 +64,10 @@ impl Confirmation {
                     *miss <= allowed
                 })
                 .map(|(c, miss, _)| (c, miss))
-                .min_by(|a, b| a.1.total_cmp(&b.1));
+                // The longest chain it continues, then the nearest: a sighting of an
+                // object standing still fits the chain started last frame as well as
+                // the one it has kept for many, and must grow the long one.
+                .max_by(|a, b| a.0.count.cmp(&b.0.count).then(b.1.total_cmp(&a.1)));
             if let Some((c, _)) = continued {
                 next.push(Candidate {
                     position: p,
@@ -114,5 +117,19 @@ mod tests {
             .expect("three consecutive sightings on a line");
         assert!((found.position - v * (2.0 / 30.0)).norm() < 1e-9);
         assert!((found.velocity - v).norm() < 1e-6);
+    }
+
+    #[test]
+    fn an_object_standing_still_is_confirmed_too() {
+        // Its sightings fit the chain started a frame ago as well as the long one (the
+        // bug that kept a ball at rest in a corner unfound for seconds).
+        let mut c = Confirmation::default();
+        let mut found = Vec::new();
+        for k in 0..3 {
+            let p = Vec2::new(-1348.0 + (k % 2) as f64, 604.0);
+            found = c.feed([p].into_iter(), k as f64 / 30.0, 3000.0, 25.0, 3);
+        }
+        assert_eq!(found.len(), 1, "three sightings in one place");
+        assert!(found[0].velocity.norm() < 30.0, "{:?}", found[0]);
     }
 }

@@ -81,6 +81,11 @@ pub struct MatchOptions {
     /// one (`crates/team/cmunited97.toml`).
     #[arg(long, value_name = "FILE")]
     pub team_config: Option<PathBuf>,
+    /// Faults struck on the home team's camera feed, radio and brains, comma-separated:
+    /// vision-dropout=0.3, blackout=2s@60s, jitter=10ms, latency-spike=200ms@90s[+3s],
+    /// dead-robot=3@120s, radio-burst=0.5s/10s, brain-crash=2@30s.
+    #[arg(long, value_name = "SPEC", default_value = "", value_parser = parse_faults)]
+    pub faults: faults::FaultSpec,
 }
 
 impl MatchOptions {
@@ -100,6 +105,7 @@ impl MatchOptions {
             field,
             perception: self.perception.into(),
             association: self.assoc,
+            faults: self.faults.clone(),
             teams: [
                 options(self.home_without, &config.home),
                 options(self.away_without, &config.away),
@@ -134,6 +140,10 @@ impl TeamArgs {
                 .transpose()?,
         })
     }
+}
+
+pub fn parse_faults(text: &str) -> Result<faults::FaultSpec, String> {
+    faults::FaultSpec::parse(text).map_err(|e| e.to_string())
 }
 
 /// The locker-room agreement in the TOML file at `path`.

@@ -58,6 +58,10 @@ pub struct SimArgs {
     /// The network interface (IPv4 address) for multicast.
     #[arg(long)]
     interface: Option<std::net::Ipv4Addr>,
+    /// Faults struck on the published vision and on blue's commands (SSL protocol), as
+    /// for `match --faults` but without brain-crash.
+    #[arg(long, value_name = "SPEC", default_value = "", value_parser = super::args::parse_faults)]
+    faults: faults::FaultSpec,
     #[arg(long)]
     json: bool,
 }
@@ -96,6 +100,7 @@ pub fn run(args: SimArgs) -> ExitCode {
         interface: args.interface,
         lockstep: args.lockstep,
         camera: args.vision == ServeVision::Camera,
+        faults: args.faults,
     };
     match ssl_bridge::serve::serve(&config) {
         Ok(report) => {
@@ -117,6 +122,9 @@ pub fn run(args: SimArgs) -> ExitCode {
 fn serve_firasim(args: SimArgs, field: field::FieldProfile) -> ExitCode {
     if args.vision == ServeVision::Camera {
         return fail("--vision camera is for the SSL protocol", 2);
+    }
+    if !args.faults.is_empty() {
+        return fail("--faults is for the SSL protocol", 2);
     }
     let config = vss_bridge::serve::ServeConfig {
         field,
