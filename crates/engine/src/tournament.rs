@@ -228,6 +228,9 @@ pub struct TournamentReport {
     pub games_per_opponent: u64,
     /// The shards this report holds, as `I/N`.
     pub shards: Vec<String>,
+    /// The faults struck on the home team in every game (`--faults`), if any.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub faults: String,
     pub results: Vec<Standing>,
 }
 
@@ -292,6 +295,7 @@ pub fn play(
             "{}/{}",
             tournament.shard.index, tournament.shard.count
         )],
+        faults: base.faults.to_spec(),
         results: standings,
     })
 }
@@ -300,7 +304,7 @@ pub fn play(
 pub enum MergeError {
     #[error("nothing to merge")]
     Empty,
-    #[error("{0}: not the same tournament as the first file (home, ablations, field, perception, duration, seed, games and opponents must agree)")]
+    #[error("{0}: not the same tournament as the first file (home, ablations, field, perception, duration, seed, games, faults and opponents must agree)")]
     Different(String),
     #[error("{0}: shard {1} is already in another file")]
     Duplicate(String, String),
@@ -319,6 +323,7 @@ pub fn merge(reports: &[(String, TournamentReport)]) -> Result<TournamentReport,
             && report.duration_s == first.duration_s
             && report.seed == first.seed
             && report.games_per_opponent == first.games_per_opponent
+            && report.faults == first.faults
             && report.results.len() == first.results.len()
             && report
                 .results
@@ -373,6 +378,9 @@ impl TournamentReport {
             self.seed,
             self.seed + self.games_per_opponent.saturating_sub(1)
         );
+        if !self.faults.is_empty() {
+            let _ = writeln!(out, "faults on {}: {}", self.home, self.faults);
+        }
         let _ = writeln!(
             out,
             "{:<14} {:>5} {:>13} {:>9} {:>10} {:>17} {:>13}",

@@ -86,8 +86,13 @@ impl<W: Write> FrameWriter for DetectionsWriter<W> {
     fn write_frame(&mut self, game: &Match) -> std::io::Result<()> {
         match game.last_detections() {
             Some(frame) => {
-                let line = serde_json::to_string(frame).map_err(std::io::Error::other)?;
-                writeln!(self.out, "{line}")
+                // One line in one write, handed to the file each frame: a killed match
+                // leaves whole lines and at most a last one cut short, which `track`
+                // skips.
+                let mut line = serde_json::to_string(frame).map_err(std::io::Error::other)?;
+                line.push('\n');
+                self.out.write_all(line.as_bytes())?;
+                self.out.flush()
             }
             None => Ok(()),
         }

@@ -172,7 +172,11 @@ fn every_fault_together_with_brains_as_processes_plays_to_the_end() {
     // The restarted brain came back: no robot is absent at the end.
     let server = &report["command_server"];
     assert!(server["accepted"].as_u64().unwrap() > 5000, "{server}");
-    assert_eq!(server["absent"].as_array().map(Vec::len), Some(0), "{server}");
+    assert_eq!(
+        server["absent"].as_array().map(Vec::len),
+        Some(0),
+        "{server}"
+    );
 }
 
 #[test]

@@ -157,7 +157,10 @@ pub fn referee_message(
 
 impl<W: Write> engine::writers::FrameWriter for SslLog<W> {
     fn write_frame(&mut self, game: &Match) -> std::io::Result<()> {
-        self.record(game)
+        self.record(game)?;
+        // Each frame's records handed to the file: a killed match leaves a log that
+        // reads to its last frame.
+        self.writer.flush()
     }
 
     fn finish(self: Box<Self>) -> std::io::Result<()> {

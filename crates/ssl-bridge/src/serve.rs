@@ -158,7 +158,7 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
     let mut injector = (!config.faults.is_empty())
         .then(|| faults::Injector::new(config.faults.clone(), config.seed));
     // Whether a command to robot `id` gets through the faults (blue's radio only).
-    let mut radio = |injector: &mut Option<faults::Injector>, t: f64, id: RobotId| match injector {
+    let radio = |injector: &mut Option<faults::Injector>, t: f64, id: RobotId| match injector {
         Some(injector) if id.team == TeamColor::Blue => injector.reaches(t, id.number),
         _ => true,
     };

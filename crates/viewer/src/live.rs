@@ -324,7 +324,10 @@ impl<W: Write> Recorder<W> {
             detections: None,
             ..frame.clone()
         };
-        write_message(&mut self.out, &crate::ServerMessage::Frame(frame))
+        write_message(&mut self.out, &crate::ServerMessage::Frame(frame))?;
+        // Each frame handed to the file: a killed match leaves a recording that reads
+        // to its last frame.
+        self.out.flush()
     }
 
     pub fn finish(mut self) -> std::io::Result<W> {
@@ -360,9 +363,11 @@ impl<W: Write> engine::writers::FrameWriter for MatchLog<W> {
     }
 }
 
+/// One message, one line, in one write (a torn write leaves at most the last line cut).
 fn write_message(out: &mut impl Write, message: &crate::ServerMessage) -> std::io::Result<()> {
-    let line = serde_json::to_string(message).map_err(std::io::Error::other)?;
-    writeln!(out, "{line}")
+    let mut line = serde_json::to_string(message).map_err(std::io::Error::other)?;
+    line.push('\n');
+    out.write_all(line.as_bytes())
 }
 
 /// The keyboard's hold on one robot: the page's arrow keys (held down and up) and the

@@ -64,25 +64,37 @@ pub fn load_recording(path: &Path) -> Result<Recording, ViewError> {
     Ok(recording)
 }
 
-fn our_recording(file: impl BufRead, name: &str) -> Result<Recording, ViewError> {
+fn our_recording(mut file: impl BufRead, name: &str) -> Result<Recording, ViewError> {
     let mut scene = None;
     let mut frames = Vec::new();
-    for (i, line) in file.lines().enumerate() {
+    let mut line = String::new();
+    for i in 0.. {
         let line_error = |reason: String| ViewError::Line {
             path: name.to_string(),
             line: i + 1,
             reason,
         };
-        let line = line.map_err(|e| line_error(e.to_string()))?;
+        line.clear();
+        if file
+            .read_line(&mut line)
+            .map_err(|e| line_error(e.to_string()))?
+            == 0
+        {
+            break;
+        }
         if line.trim().is_empty() {
             continue;
         }
+        // A last line without its newline was cut short by a writer that was killed:
+        // the recording ends at the last whole line.
+        let whole = line.ends_with('\n');
         match serde_json::from_str::<crate::ServerMessage>(&line) {
             Ok(crate::ServerMessage::Scene(s)) => scene = Some(s),
             Ok(crate::ServerMessage::Frame(f)) if scene.is_some() => frames.push(f),
             Ok(crate::ServerMessage::Frame(_)) => {
                 return Err(line_error("a frame before the scene".into()))
             }
+            Err(_) if !whole => break,
             Err(e) => return Err(line_error(format!("not a robosoccer match log line ({e})"))),
         }
     }
