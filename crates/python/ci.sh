@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# CI of the Python package: build it into a fresh virtual environment with the one install
+# command of the docs, then run its tests. Called by .ci/run after the Rust tests (the
+# robosoccer binary of target/release is the reference the report test compares with).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+
+venv=$(mktemp -d)/venv
+python3 -m venv "$venv"
+"$venv/bin/pip" install -q --disable-pip-version-check \
+  maturin==1.16.0 gymnasium==1.4.0 pettingzoo==1.27.0 numpy==2.4.6 pytest==9.1.1
+# The tools are pinned above; the build itself needs no other download.
+"$venv/bin/pip" install -q --disable-pip-version-check --no-build-isolation ./crates/python
+
+status=0
+ROBOSOCCER_BIN="$PWD/target/release/robosoccer" "$venv/bin/python" -m pytest crates/python/tests -q -p no:cacheprovider || status=$?
+if [ "$status" -eq 5 ]; then
+  echo "python: pytest collected no tests" >&2
+fi
+exit "$status"
