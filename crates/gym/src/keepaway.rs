@@ -33,6 +33,10 @@ use sim::{SimConfig, Simulator};
 use skills::{collect, handle_ball, BallHandlingParams};
 use std::f64::consts::PI;
 
+/// The ball speed towards the receiver, as a fraction of the top speed, at which a
+/// passer lets the ball go.
+pub const RELEASE_SPEED: f64 = 0.85;
+
 /// Everything that decides a keepaway task.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KeepawayConfig {
@@ -48,6 +52,8 @@ pub struct KeepawayConfig {
     pub hold_time: f64,
     /// A pass whose ball has not left the passer after this long is given up, seconds.
     pub pass_timeout: f64,
+    /// The takers' top speed as a fraction of the keepers'.
+    pub taker_speed: f64,
 }
 
 impl Default for KeepawayConfig {
@@ -62,6 +68,7 @@ impl Default for KeepawayConfig {
             max_episode_time: 60.0,
             hold_time: 0.1,
             pass_timeout: 1.0,
+            taker_speed: 1.0,
         }
     }
 }
@@ -93,6 +100,12 @@ impl KeepawayConfig {
                     "{name} must be a positive number of seconds, not {v}"
                 ));
             }
+        }
+        if !(self.taker_speed > 0.0 && self.taker_speed <= 1.0) {
+            return bad(format!(
+                "taker_speed must be a fraction of the top speed in (0, 1], not {}",
+                self.taker_speed
+            ));
         }
         Ok(())
     }
@@ -159,7 +172,13 @@ impl KeeperPolicy {
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Macro {
     Hold { keeper: usize, until: f64 },
-    Pass { from: usize, to: usize, since: f64 },
+    /// `released` once the passer has let the ball go.
+    Pass {
+        from: usize,
+        to: usize,
+        since: f64,
+        released: bool,
+    },
 }
 
 /// One keepaway task.
@@ -302,12 +321,16 @@ impl Keepaway {
         };
         // The benchmark's start: keepers in three corners, takers in the fourth, the
         // ball with the first keeper.
+        let mut k1 = corners[0];
         for i in 0..self.config.keepers {
             let at = if i < 3 {
                 corners[i] + jitter(&mut self.rng, 60.0)
             } else {
                 jitter(&mut self.rng, h)
             };
+            if i == 0 {
+                k1 = at;
+            }
             let heading = (-at.y).atan2(-at.x);
             let _ = self
                 .sim
@@ -321,8 +344,8 @@ impl Keepaway {
                 .sim
                 .place_robot(self.taker_id(j), Pose::new(at.x, at.y, 0.0));
         }
-        let k1 = corners[0];
-        let towards = (-k1).normalize();
+        // In front of K1, facing the centre, within its reach: its decision is due at once.
+        let towards = (-k1).try_normalize(1e-9).unwrap_or(Vec2::new(1.0, 0.0));
         let ball =
             k1 + towards * (RobotFrame::Base.length() / 2.0 + self.profile.ball.radius() + 15.0);
         self.sim.place_ball(ball, Vec2::zeros());
@@ -400,6 +423,7 @@ impl Keepaway {
     /// One camera frame: every robot's command, physics, the ends of an episode.
     /// `Some(true)` when the episode ended by its rules, `Some(false)` when cut off.
     fn frame(&mut self) -> Option<bool> {
+        self.release_pass();
         let commands = self.commands();
         for (id, command) in commands {
             let _ = self.sim.command(id, command);
@@ -447,6 +471,9 @@ impl Keepaway {
             let id = self.keeper_id(i);
             let pose = self.pose(id);
             let command = match self.action {
+                Some(Macro::Pass {
+                    from, released, ..
+                }) if from == i && released => RobotCommand::STOP,
                 Some(Macro::Pass { from, to, .. }) if from == i => act(
                     &pose,
                     handle_ball(
@@ -513,9 +540,39 @@ impl Keepaway {
                     .unwrap_or(0);
                 (ball.position + keepers[keeper]) / 2.0
             };
-            out.push((id, drive_to(&pose, target, f64::INFINITY, profile)));
+            let speed = self.config.taker_speed * profile.robot.top_speed;
+            out.push((id, drive_to(&pose, target, speed, profile)));
         }
         out
+    }
+
+    /// A pass is ball collection towards the receiver (the paper's skill: our robots
+    /// have no kicker and push the ball) until the ball rolls towards the receiver at
+    /// [`RELEASE_SPEED`] of the top speed, ahead of the passer; from then on the passer
+    /// brakes and lets it go.
+    fn release_pass(&mut self) {
+        let Some(Macro::Pass {
+            from,
+            to,
+            released: false,
+            ..
+        }) = self.action
+        else {
+            return;
+        };
+        let ball = &self.state.ball;
+        let passer = self.position(self.keeper_id(from));
+        let receiver = self.position(self.keeper_id(to));
+        let towards = (receiver - ball.position)
+            .try_normalize(1e-9)
+            .unwrap_or(Vec2::new(1.0, 0.0));
+        let ahead = (ball.position - passer).dot(&towards) > 0.0;
+        let speed = ball.velocity.dot(&towards);
+        if ahead && speed >= RELEASE_SPEED * self.profile.robot.top_speed {
+            if let Some(Macro::Pass { released, .. }) = &mut self.action {
+                *released = true;
+            }
+        }
     }
 
     /// The chasing keeper: stand in the ball's path when it rolls, come up to it gently
@@ -644,8 +701,10 @@ impl Env for Keepaway {
         self.receiver = None;
         self.deciding = None;
         self.over = false;
-        // The ball starts with K1: the first decision is due at once.
+        // The ball starts within K1's reach: its decision is due at once. The hold time
+        // counts from the first decision, so that an episode's rewards add up to it.
         let _ = self.run_to_decision();
+        self.start_t = self.state.t;
     }
 
     fn observe(&self, out: &mut [f32]) {
@@ -682,6 +741,7 @@ impl Env for Keepaway {
                 from: k,
                 to,
                 since: t,
+                released: false,
             }
         });
         // A decision is never due in the frame it is taken.

@@ -32,6 +32,11 @@ fn keepaway_episodes_repeat_per_seed_and_rewards_sum_to_the_hold_time() {
     assert!((total - held).abs() < 1e-9, "{total} vs {held}");
     assert!(held > 0.0 && held <= KeepawayConfig::default().max_episode_time + 1e-9);
     assert_eq!(a.len() % 13, 0);
+    // Whatever the start's jitter, the first decision is the episode's start.
+    for seed in 0..40 {
+        let (_, total, held) = keepaway_episode(seed, KeeperPolicy::Random);
+        assert!((total - held).abs() < 1e-9, "seed {seed}: {total} vs {held}");
+    }
 }
 
 #[test]
@@ -58,17 +63,14 @@ fn keepaway_refuses_bad_actions_and_steps_after_the_end() {
 fn passing_keeps_the_ball_longer_than_holding_it() {
     // The benchmark's sanity check: a keeper that never passes loses the ball as soon as
     // the takers arrive; the hand-coded keepers pass away from them.
-    let hold = evaluate(
-        &KeepawayConfig::default(),
-        KeeperPolicy::AlwaysHold,
-        12,
-        500,
-    )
-    .unwrap();
-    let hand = evaluate(&KeepawayConfig::default(), KeeperPolicy::HandCoded, 12, 500).unwrap();
+    // 200 episodes: the gap is a tenth of a second or two, the spread of one episode
+    // about a second.
+    let config = KeepawayConfig::default();
+    let hold = evaluate(&config, KeeperPolicy::AlwaysHold, 200, 500).unwrap();
+    let hand = evaluate(&config, KeeperPolicy::HandCoded, 200, 500).unwrap();
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     assert!(
-        mean(&hand) > mean(&hold),
+        mean(&hand) > mean(&hold) + 0.05,
         "{} vs {}",
         mean(&hand),
         mean(&hold)
