@@ -139,8 +139,9 @@ impl Env for Score {
             rng.random_range(0.1 * hl..0.6 * hl),
             rng.random_range(-0.7 * hw..0.7 * hw),
         );
+        // Behind the ball (never an empty range: the ball is at least 0.1 hl up field).
         let attacker = Vec2::new(
-            rng.random_range(0.0..ball.x - 150.0),
+            rng.random_range(-0.2 * hl..ball.x - 150.0),
             rng.random_range(-0.8 * hw..0.8 * hw),
         );
         let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);

@@ -99,6 +99,18 @@ fn score_ends_with_a_goal_or_a_clearance_or_the_time_limit() {
 }
 
 #[test]
+fn score_starts_every_episode_with_the_attacker_behind_the_ball() {
+    let mut env = Score::new(ScoreConfig::default(), 0).unwrap();
+    for seed in 0..2000 {
+        env.reset(Some(seed));
+        let state = env.state();
+        let attacker = state.robots.iter().find(|r| r.id.team == field::TeamColor::Blue);
+        let x = attacker.map(|r| r.pose.position.x).unwrap();
+        assert!(x < state.ball.position.x, "seed {seed}");
+    }
+}
+
+#[test]
 fn a_batch_steps_as_its_members_alone_and_resets_them() {
     let config = ScoreConfig {
         max_episode_time: 0.5,
