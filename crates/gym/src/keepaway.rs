@@ -171,7 +171,10 @@ impl KeeperPolicy {
 /// What the keeper in possession is doing.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Macro {
-    Hold { keeper: usize, until: f64 },
+    Hold {
+        keeper: usize,
+        until: f64,
+    },
     /// `released` once the passer has let the ball go.
     Pass {
         from: usize,
@@ -323,10 +326,9 @@ impl Keepaway {
         // ball with the first keeper.
         let mut k1 = corners[0];
         for i in 0..self.config.keepers {
-            let at = if i < 3 {
-                corners[i] + jitter(&mut self.rng, 60.0)
-            } else {
-                jitter(&mut self.rng, h)
+            let at = match corners.get(i).filter(|_| i < 3) {
+                Some(corner) => corner + jitter(&mut self.rng, 60.0),
+                None => jitter(&mut self.rng, h),
             };
             if i == 0 {
                 k1 = at;
@@ -471,9 +473,9 @@ impl Keepaway {
             let id = self.keeper_id(i);
             let pose = self.pose(id);
             let command = match self.action {
-                Some(Macro::Pass {
-                    from, released, ..
-                }) if from == i && released => RobotCommand::STOP,
+                Some(Macro::Pass { from, released, .. }) if from == i && released => {
+                    RobotCommand::STOP
+                }
                 Some(Macro::Pass { from, to, .. }) if from == i => act(
                     &pose,
                     handle_ball(

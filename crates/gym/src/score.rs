@@ -19,7 +19,7 @@ use field::{FieldProfile, Pose, Profile, RobotFrame, RobotId, TeamColor, Vec2, W
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sim::{SimConfig, Simulator};
-use team::{team_by_name, Brain, TeamOptions};
+use team::{team_by_name, Brain, Team, TeamOptions};
 use tracking::WorldModel;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -54,6 +54,9 @@ pub struct Score {
     profile: Profile,
     seeds: Seeds,
     sim: Simulator,
+    /// The goalkeeper's team, built once (reading its locker-room agreement is the
+    /// slow part); each episode gets a fresh brain from it.
+    team: Box<dyn Team>,
     keeper: Box<dyn Brain>,
     keeper_frame: RobotFrame,
     state: WorldState,
@@ -83,6 +86,7 @@ impl Score {
             state: sim.state(),
             sim,
             keeper: team.brain(0, &profile),
+            team,
             keeper_frame,
             profile,
             seeds: Seeds::new(seed),
@@ -130,9 +134,7 @@ impl Env for Score {
         let episode = self.seeds.episode(seed);
         let mut rng = ChaCha8Rng::seed_from_u64(episode);
         self.sim = Self::simulator(&self.profile, self.keeper_frame, episode);
-        if let Ok(team) = team_by_name("cmunited", &TeamOptions::default()) {
-            self.keeper = team.brain(0, &self.profile);
-        }
+        self.keeper = self.team.brain(0, &self.profile);
         let f = self.profile.field;
         let (hl, hw) = (f.half_length(), f.half_width());
         let ball = Vec2::new(

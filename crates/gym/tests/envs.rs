@@ -35,7 +35,10 @@ fn keepaway_episodes_repeat_per_seed_and_rewards_sum_to_the_hold_time() {
     // Whatever the start's jitter, the first decision is the episode's start.
     for seed in 0..40 {
         let (_, total, held) = keepaway_episode(seed, KeeperPolicy::Random);
-        assert!((total - held).abs() < 1e-9, "seed {seed}: {total} vs {held}");
+        assert!(
+            (total - held).abs() < 1e-9,
+            "seed {seed}: {total} vs {held}"
+        );
     }
 }
 
@@ -104,7 +107,10 @@ fn score_starts_every_episode_with_the_attacker_behind_the_ball() {
     for seed in 0..2000 {
         env.reset(Some(seed));
         let state = env.state();
-        let attacker = state.robots.iter().find(|r| r.id.team == field::TeamColor::Blue);
+        let attacker = state
+            .robots
+            .iter()
+            .find(|r| r.id.team == field::TeamColor::Blue);
         let x = attacker.map(|r| r.pose.position.x).unwrap();
         assert!(x < state.ball.position.x, "seed {seed}");
     }

@@ -3,6 +3,8 @@
 //! numpy arrays in and out. The typed, documented Python skin lives in `python/robosoccer`;
 //! this module only converts.
 
+use engine::tournament::{self, Shard, Tournament, TournamentReport};
+use engine::{MatchConfig, MatchReport, Perception};
 use field::{FieldProfile, RobotId, TeamColor};
 use gym::{
     ActionMode, Batch, Controlled, Env, EnvError, Keepaway, KeepawayConfig, KeeperPolicy, Score,
@@ -11,8 +13,6 @@ use gym::{
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use engine::tournament::{self, Shard, Tournament, TournamentReport};
-use engine::{MatchConfig, MatchReport, Perception};
 use std::time::Instant;
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
@@ -354,7 +354,12 @@ impl KeepawayCore {
         action: i64,
     ) -> PyResult<(Bound<'py, PyAny>, f64, bool, bool)> {
         let s = self.env.step(&[action as f64]).map_err(env_error)?;
-        Ok((observation(py, &self.env)?, s.reward, s.terminated, s.truncated))
+        Ok((
+            observation(py, &self.env)?,
+            s.reward,
+            s.terminated,
+            s.truncated,
+        ))
     }
 
     fn observe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
@@ -440,7 +445,12 @@ impl ScoreCore {
         right: f64,
     ) -> PyResult<(Bound<'py, PyAny>, f64, bool, bool)> {
         let s = self.env.step(&[left, right]).map_err(env_error)?;
-        Ok((observation(py, &self.env)?, s.reward, s.terminated, s.truncated))
+        Ok((
+            observation(py, &self.env)?,
+            s.reward,
+            s.terminated,
+            s.truncated,
+        ))
     }
 
     fn frames(&self) -> u64 {

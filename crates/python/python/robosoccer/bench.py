@@ -2,9 +2,11 @@
 
 Times one ``Score-v0`` (one camera frame, 1/30 s, per step) through ``gymnasium.make``
 and bare, one ``Keepaway-v0`` (in camera frames per second, as one keepaway step runs
-from one decision to the next), and the vector environment over N environments; and, if
-``rsoccer-gym`` is installed, its ``VSS-v0`` side by side. Speed varies with the machine
-and its load: compare figures of one run.
+from one decision to the next), and the vector environment over N environments on one
+thread and on every core; as a reference measured in the same run, Gymnasium's
+``CartPole-v1`` (pure Python, the cheapest classic environment) and, if ``rsoccer-gym`` is
+installed, its ``VSS-v0``. Speed varies with the machine and its load: compare figures
+of one run (the ``x_cartpole`` ratios).
 """
 
 from __future__ import annotations
@@ -53,7 +55,6 @@ def bench_keepaway(seconds: float) -> float:
     env = KeepawayEnv()
     env.reset(seed=1)
     rng = np.random.default_rng(1)
-    start_frames = env.frames
 
     def run() -> int:
         before = env.frames
@@ -63,9 +64,7 @@ def bench_keepaway(seconds: float) -> float:
                 env.reset()
         return env.frames - before
 
-    rate = _timed(run, seconds)
-    del start_frames
-    return rate
+    return _timed(run, seconds)
 
 
 def bench_vector(kind: str, num_envs: int, seconds: float, threads: int | None) -> float:
@@ -83,6 +82,22 @@ def bench_vector(kind: str, num_envs: int, seconds: float, threads: int | None) 
         for _ in range(20):
             env.step(actions)
         return env.frames - before
+
+    return _timed(run, seconds)
+
+
+def bench_cartpole(seconds: float) -> float:
+    import gymnasium as gym
+
+    env = gym.make("CartPole-v1")
+    env.reset(seed=1)
+
+    def run() -> int:
+        for i in range(1000):
+            _, _, terminated, truncated, _ = env.step(i % 2)
+            if terminated or truncated:
+                env.reset()
+        return 1000
 
     return _timed(run, seconds)
 
@@ -114,24 +129,33 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--threads", type=int, default=None, help="vector env threads (default: cores)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
+    cores = os.cpu_count() or 1
+    threads = args.threads or cores
     figures: dict[str, Any] = {
-        "cores": os.cpu_count(),
+        "cores": cores,
+        "cartpole_steps_per_s": bench_cartpole(args.seconds),
         "score_steps_per_s": bench_score(args.seconds, wrapped=False),
         "score_gym_make_steps_per_s": bench_score(args.seconds, wrapped=True),
         "keepaway_frames_per_s": bench_keepaway(args.seconds),
         "vector_envs": args.envs,
-        "vector_score_steps_per_s": bench_vector("score", args.envs, args.seconds, args.threads),
-        "vector_keepaway_frames_per_s": bench_vector("keepaway", args.envs, args.seconds, args.threads),
+        "vector_threads": threads,
+        "vector_score_steps_per_s_1_thread": bench_vector("score", args.envs, args.seconds, 1),
+        "vector_score_steps_per_s": bench_vector("score", args.envs, args.seconds, threads),
+        "vector_keepaway_frames_per_s": bench_vector("keepaway", args.envs, args.seconds, threads),
         "rsoccer_vss_steps_per_s": bench_rsoccer(args.seconds),
     }
+    reference = figures["cartpole_steps_per_s"]
+    for name in ("score_steps_per_s", "keepaway_frames_per_s", "vector_score_steps_per_s"):
+        figures[name.replace("_per_s", "_x_cartpole")] = figures[name] / reference
     if args.json:
         print(json.dumps(figures))
         return
     for name, value in figures.items():
         if isinstance(value, float):
-            print(f"{name:32} {value:12.0f}")
+            shown = f"{value:12.2f}" if "_x_" in name else f"{value:12.0f}"
+            print(f"{name:36} {shown}")
         else:
-            print(f"{name:32} {value}")
+            print(f"{name:36} {value}")
     if figures["rsoccer_vss_steps_per_s"] is None:
         print("rsoccer-gym is not installed: no VSS-v0 figure")
 
