@@ -1,13 +1,15 @@
 """Trains keepaway keepers with stable-baselines3's PPO on the CPU and draws the learning
 curve against the benchmark's random and hand-coded keepers.
 
-    python examples/keepaway_ppo.py --timesteps 200000 --out docs/figures/keepaway_ppo.png
+    OMP_NUM_THREADS=1 python examples/keepaway_ppo.py --timesteps 200000 --out docs/keepaway-ppo.png
 
 One timestep is one decision of the keeper with the ball (a semi-Markov step). Every
 ``--eval-every`` timesteps the current policy (deterministic) plays ``--eval-episodes``
 episodes on evaluation seeds (1 000 000 + e, never trained on) and its mean hold time is
-recorded; the baselines play the same seeds. The curve and the figures go to ``--out``
-(PNG) and next to it as JSON.
+recorded; the baselines play the same seeds. At the end the trained keepers and the
+baselines play ``--final-episodes`` evaluation episodes for the comparison with 95 %
+intervals. The curve goes to ``--out`` (PNG), the figures next to it as JSON and the
+model as a stable-baselines3 zip.
 """
 
 from __future__ import annotations
@@ -30,6 +32,16 @@ EVAL_SEED = 1_000_000
 
 def evaluate(model: PPO, episodes: int) -> float:
     """Mean hold time (s) of the policy on the evaluation seeds."""
+    return float(np.mean(hold_times(model, episodes)))
+
+
+def interval(held: np.ndarray) -> tuple[float, float]:
+    """Mean and the half-width of its 95 % interval."""
+    return float(np.mean(held)), float(1.96 * np.std(held, ddof=1) / np.sqrt(len(held)))
+
+
+def hold_times(model: PPO, episodes: int) -> np.ndarray:
+    """Hold times (s) of the policy (deterministic) on the evaluation seeds."""
     env = KeepawayEnv()
     held = []
     for e in range(episodes):
@@ -40,7 +52,7 @@ def evaluate(model: PPO, episodes: int) -> float:
             obs, _, terminated, truncated, info = env.step(int(action))
             done = terminated or truncated
         held.append(info["hold_time"])
-    return float(np.mean(held))
+    return np.asarray(held)
 
 
 class Curve(BaseCallback):
@@ -67,9 +79,11 @@ def main() -> None:
     parser.add_argument("--envs", type=int, default=8)
     parser.add_argument("--eval-every", type=int, default=10_000)
     parser.add_argument("--eval-episodes", type=int, default=50)
+    parser.add_argument("--final-episodes", type=int, default=500,
+                        help="episodes of the final comparison (with 95 %% intervals)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--threads", type=int, default=1, help="torch threads")
-    parser.add_argument("--out", type=Path, default=Path("docs/figures/keepaway_ppo.png"))
+    parser.add_argument("--out", type=Path, default=Path("docs/keepaway-ppo.png"))
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
 
@@ -87,11 +101,20 @@ def main() -> None:
     curve = Curve(args.eval_every, args.eval_episodes)
     started = time.time()
     model.learn(total_timesteps=args.timesteps, callback=curve)
+    wall = time.time() - started
     final = evaluate(model, args.eval_episodes)
     curve.points.append((model.num_timesteps, final, time.time() - curve.started))
-    wall = time.time() - started
-
     args.out.parent.mkdir(parents=True, exist_ok=True)
+    model.save(args.out.with_suffix(".zip"))
+
+    # The final comparison on more evaluation seeds than the curve's points use.
+    n = args.final_episodes
+    compared = {"ppo": interval(hold_times(model, n))}
+    for p in ("random", "always-hold", "hand-coded"):
+        compared[p] = interval(baseline(p, episodes=n, seed=EVAL_SEED))
+    for name, (mean, half) in compared.items():
+        print(f"{name:12} {mean:5.2f} s +- {half:.2f} (95 %, {n} episodes)", flush=True)
+
     result = {
         "timesteps": args.timesteps,
         "envs": args.envs,
@@ -102,6 +125,10 @@ def main() -> None:
         "baselines_mean_hold_s": baselines,
         "curve": [{"timesteps": t, "mean_hold_s": h, "wall_s": w} for t, h, w in curve.points],
         "final_mean_hold_s": final,
+        "final_comparison": {
+            "episodes": n,
+            "mean_hold_s_and_95_half_width": compared,
+        },
     }
     args.out.with_suffix(".json").write_text(json.dumps(result, indent=1))
 

@@ -5,15 +5,19 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
-venv=$(mktemp -d)/venv
-python3 -m venv "$venv"
-"$venv/bin/pip" install -q --disable-pip-version-check \
-  maturin==1.16.0 gymnasium==1.4.0 pettingzoo==1.27.0 numpy==2.4.6 pytest==9.1.1
-# The tools are pinned above; the build itself needs no other download.
-"$venv/bin/pip" install -q --disable-pip-version-check --no-build-isolation ./crates/python
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+python3 -m venv "$tmp/venv"
+# The build backend calls the venv's maturin by name.
+export PATH="$tmp/venv/bin:$PATH"
+pip=("$tmp/venv/bin/pip" install -q --disable-pip-version-check)
+# The tools, pinned; the build itself downloads nothing else (no build isolation).
+"${pip[@]}" maturin==1.16.0 gymnasium==1.4.0 pettingzoo==1.27.0 numpy==2.4.6 pytest==9.1.1
+"${pip[@]}" --no-build-isolation ./crates/python
 
 status=0
-ROBOSOCCER_BIN="$PWD/target/release/robosoccer" "$venv/bin/python" -m pytest crates/python/tests -q -p no:cacheprovider || status=$?
+ROBOSOCCER_BIN="$PWD/target/release/robosoccer" "$tmp/venv/bin/python" -m pytest \
+  crates/python/tests -q -rs -p no:cacheprovider || status=$?
 if [ "$status" -eq 5 ]; then
   echo "python: pytest collected no tests" >&2
 fi

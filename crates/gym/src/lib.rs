@@ -6,7 +6,7 @@
 //!
 //! # Layout
 //!
-//! - [`env`]: what every environment offers a learner ([`Env`]: reset with a seed,
+//! - [`env`](mod@env): what every environment offers a learner ([`Env`]: reset with a seed,
 //!   observe into a buffer, step with an action row) and its errors.
 //! - [`keepaway`]: the Stone-Sutton-Kuhlmann keepaway benchmark at our robots' scale
 //!   (keepers against takers in a square region, macro-actions hold and pass), with the
