@@ -7,8 +7,9 @@
 //! process): one [`Env::step`] runs the world from one decision to the next, and its
 //! reward is the simulated time that passed. The macro-actions are the benchmark's
 //! *hold* and *pass to keeper k*, built on the paper's skills (section 4.1): a pass is
-//! ball collection towards the teammate (our robots have no kicker; they knock the
-//! ball), holding is ball collection at walking pace away from the nearest taker. The
+//! ball collection towards the teammate until the ball rolls towards it, when the passer
+//! brakes and lets it go (our robots have no kicker; they push the ball), holding is
+//! ball collection at walking pace away from the nearest taker. The
 //! keepers not in possession play the benchmark's fixed policy: the one who can reach
 //! the ball soonest (the receiver of a pass) goes to meet it, the others get open. The
 //! takers are the benchmark's: the two nearest the ball go to it, any others block the

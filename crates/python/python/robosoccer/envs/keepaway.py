@@ -11,8 +11,9 @@ the time the ball was held.
 
 Actions (``Discrete(keepers)``): 0 holds the ball for 0.1 s; ``i`` passes to the i-th
 nearest teammate. Both are built on the paper's skills (a pass is ball collection towards
-the teammate: our robots knock the ball; holding is collection at walking pace away from
-the nearest taker). The other keepers and the takers play the benchmark's fixed policies.
+the teammate until the ball rolls towards it at 85 % of the top speed, when the passer
+brakes and lets it go: our robots have no kicker; holding is collection at walking pace
+away from the nearest taker). The other keepers and the takers play the benchmark's fixed policies.
 
 Observation: the benchmark's state variables, metres and radians (13 for 3 keepers and 2
 takers), with K1 the keeper deciding, the others sorted by distance to K1, C the centre:
