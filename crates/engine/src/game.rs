@@ -388,19 +388,16 @@ impl Match {
                 let home = match &mut self.injector {
                     None => blue.update(&frame, signs[0]),
                     // The home team's feed goes through the faults: a frame lost or still
-                    // on its way leaves the team deciding on what it last knew.
+                    // on its way leaves the team deciding on its tracker's prediction.
+                    // A late frame is taken, and the model predicted on to now: a team
+                    // knows when its frames were captured.
                     Some(injector) => match injector.perceive(frame.clone()) {
-                        Some(arrived) => blue.update(&arrived, signs[0]),
-                        None => match &self.models {
-                            Some(last) => last[0].clone(),
-                            None => blue.update(
-                                &DetectionFrame {
-                                    t: frame.t,
-                                    ..Default::default()
-                                },
-                                signs[0],
-                            ),
-                        },
+                        Some(arrived) if arrived.t >= frame.t => blue.update(&arrived, signs[0]),
+                        Some(arrived) => {
+                            blue.update(&arrived, signs[0]);
+                            blue.predicted(frame.t, signs[0])
+                        }
+                        None => blue.predicted(frame.t, signs[0]),
                     },
                 };
                 let models = [home, yellow.update(&frame, signs[1])];

@@ -243,6 +243,18 @@ impl Tracker {
         self.model(attack_sign)
     }
 
+    /// The world model predicted to time `t` from what the tracker knows, without taking
+    /// a frame (a camera frame lost or still on its way: the team decides on where its
+    /// tracks' motion has taken them since, not on the last frame over again).
+    pub fn predicted(&self, t: f64, attack_sign: f64) -> WorldModel {
+        let mut ahead = self.clone();
+        let nothing = DetectionFrame {
+            t,
+            ..Default::default()
+        };
+        ahead.update(&nothing, attack_sign)
+    }
+
     fn update_robots(&mut self, frame: &DetectionFrame, team: TeamColor, t: f64) {
         let mut scratch = std::mem::take(&mut self.scratch);
         let Scratch {
