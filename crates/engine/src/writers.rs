@@ -102,3 +102,44 @@ impl<W: Write> FrameWriter for DetectionsWriter<W> {
         self.out.flush()
     }
 }
+
+/// Writes `bytes` to `path` whole or not at all: into a temporary file beside it, synced,
+/// then renamed over `path` (a rename is atomic), so that a process killed mid-write
+/// leaves the old file or none, never a torn one.
+pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    let name = path
+        .file_name()
+        .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"))?;
+    let mut temporary = name.to_os_string();
+    temporary.push(format!(".tmp-{}", std::process::id()));
+    let temporary = path.with_file_name(temporary);
+    let result = (|| {
+        let mut file = std::fs::File::create(&temporary)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        std::fs::rename(&temporary, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_atomic_write_replaces_the_file_whole_and_leaves_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("robosoccer-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("report.json");
+        write_atomically(&path, b"{\"a\": 1}").unwrap();
+        write_atomically(&path, b"{\"a\": 2}").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"{\"a\": 2}");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        // A directory that does not exist: an error, and nothing left behind.
+        assert!(write_atomically(&dir.join("no/such/dir.json"), b"x").is_err());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -66,3 +66,44 @@ fn a_match_killed_mid_write_leaves_files_that_read_to_their_last_record() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_tournament_killed_before_its_end_leaves_no_report_and_a_finished_one_a_whole_one() {
+    let dir = std::env::temp_dir().join(format!("robosoccer-killed-t-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("shard.json");
+    let bin = env!("CARGO_BIN_EXE_robosoccer");
+    let mut child = Command::new(bin)
+        .args(["tournament", "--games", "400", "--duration", "60", "--out"])
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(500));
+    child.kill().unwrap();
+    let _ = child.wait();
+    assert!(!out.exists(), "a killed tournament wrote a report");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "a temporary file was left"
+    );
+    let done = Command::new(bin)
+        .args(["tournament", "--games", "2", "--duration", "5", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(done.status.success());
+    let merged = Command::new(bin)
+        .args(["tournament", "merge", "--json"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        merged.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merged.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

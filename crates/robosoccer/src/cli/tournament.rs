@@ -7,7 +7,7 @@ use clap::{Args, Subcommand};
 use engine::tournament::{self, Shard, TournamentReport};
 use engine::MatchConfig;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Args)]
@@ -41,6 +41,10 @@ pub struct TournamentArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     json: bool,
+    /// Also write the JSON report to FILE, whole or not at all (a temporary file renamed
+    /// into place: a tournament killed before its end leaves no torn report to merge).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -53,12 +57,15 @@ enum TournamentCommand {
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
+        /// Also write the merged JSON report to FILE, whole or not at all.
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
     },
 }
 
 pub fn run(args: TournamentArgs) -> ExitCode {
-    if let Some(TournamentCommand::Merge { files, json }) = args.merge {
-        return merge(&files, json);
+    if let Some(TournamentCommand::Merge { files, json, out }) = args.merge {
+        return merge(&files, json, out.as_deref());
     }
     let base = MatchConfig {
         home: args.home.clone(),
@@ -97,23 +104,27 @@ pub fn run(args: TournamentArgs) -> ExitCode {
     let result = pool.install(|| tournament::play(&t, || bar.inc(1)));
     bar.finish_and_clear();
     match result {
-        Ok(report) => {
-            print(&report, args.json);
-            ExitCode::SUCCESS
-        }
+        Ok(report) => print(&report, args.json, args.out.as_deref()),
         Err(e) => fail(e, 2),
     }
 }
 
-fn print(report: &TournamentReport, json: bool) {
+/// Prints the report, and writes it to `out` if asked.
+fn print(report: &TournamentReport, json: bool, out: Option<&Path>) -> ExitCode {
     if json {
         println!("{}", report.to_json());
     } else {
         println!("{}", report.table());
     }
+    if let Some(path) = out {
+        if let Err(e) = engine::writers::write_atomically(path, report.to_json().as_bytes()) {
+            return fail(format!("cannot write {}: {e}", path.display()), 1);
+        }
+    }
+    ExitCode::SUCCESS
 }
 
-fn merge(files: &[PathBuf], json: bool) -> ExitCode {
+fn merge(files: &[PathBuf], json: bool, out: Option<&Path>) -> ExitCode {
     let mut reports = Vec::new();
     for path in files {
         let name = path.display().to_string();
@@ -127,10 +138,7 @@ fn merge(files: &[PathBuf], json: bool) -> ExitCode {
         }
     }
     match tournament::merge(&reports) {
-        Ok(report) => {
-            print(&report, json);
-            ExitCode::SUCCESS
-        }
+        Ok(report) => print(&report, json, out),
         Err(e) => fail(e, 2),
     }
 }
