@@ -17,7 +17,9 @@ use crate::ball_tracker::{BallTracker, BallTrackerConfig};
 use crate::confirmation::Confirmation;
 use crate::robot_filter::{MotionNoise, RobotFilter};
 use crate::world_model::{heading_from_motion, BallEstimate, RobotEstimate, Situation, WorldModel};
-use field::{geometry, DetectionFrame, Field, Pose, Profile, RobotId, TeamColor, Vec2};
+use field::{
+    geometry, normalize_angle, DetectionFrame, Field, Pose, Profile, RobotId, TeamColor, Vec2,
+};
 use serde::{Deserialize, Serialize};
 
 /// How robot detections are matched to tracks.
@@ -148,6 +150,10 @@ struct RobotTrack {
     /// The last measured position ([`Association::Greedy`] keeps only this).
     position: Vec2,
     heading: Option<f64>,
+    /// How fast the measured heading turns, rad/s, and when it was last measured:
+    /// a prediction past the last frame ([`Tracker::predicted`]) turns it on.
+    turn_rate: f64,
+    heading_t: f64,
     velocity: Vec2,
     last_seen: f64,
     /// The motion filter of [`Association::Gated`].
@@ -157,6 +163,9 @@ struct RobotTrack {
     /// The last match, held back because it lay far out in the gate, and its time.
     held_back: Option<(Vec2, f64)>,
 }
+
+/// Longest span a heading's turn rate is measured over, and predicted over, s.
+pub const MAX_TURN_SPAN: f64 = 0.2;
 
 /// One team's tracker.
 #[derive(Debug, Clone)]
@@ -220,6 +229,8 @@ impl Tracker {
                 id: *id,
                 position: pose.position,
                 heading: (self.all_headings || id.team == self.team).then_some(pose.heading),
+                turn_rate: 0.0,
+                heading_t: t,
                 velocity: Vec2::zeros(),
                 last_seen: t,
                 filter: RobotFilter::at(pose.position, t, &self.config.motion_noise()),
@@ -245,14 +256,25 @@ impl Tracker {
 
     /// The world model predicted to time `t` from what the tracker knows, without taking
     /// a frame (a camera frame lost or still on its way: the team decides on where its
-    /// tracks' motion has taken them since, not on the last frame over again).
+    /// tracks' motion has taken them since, not on the last frame over again). Headings
+    /// turn on at their measured rate, for at most [`MAX_TURN_SPAN`].
     pub fn predicted(&self, t: f64, attack_sign: f64) -> WorldModel {
         let mut ahead = self.clone();
         let nothing = DetectionFrame {
             t,
             ..Default::default()
         };
-        ahead.update(&nothing, attack_sign)
+        let mut model = ahead.update(&nothing, attack_sign);
+        for estimate in model.ours.iter_mut().chain(model.opponents.iter_mut()) {
+            let Some(track) = self.robots.iter().find(|r| r.id == estimate.id) else {
+                continue;
+            };
+            if let (Some(h), Some(measured)) = (estimate.heading.as_mut(), track.heading) {
+                let ahead_s = (t - track.heading_t).clamp(0.0, MAX_TURN_SPAN);
+                *h = normalize_angle(measured + track.turn_rate * ahead_s);
+            }
+        }
+        model
     }
 
     fn update_robots(&mut self, frame: &DetectionFrame, team: TeamColor, t: f64) {
@@ -394,7 +416,17 @@ impl Tracker {
             }
             if self.all_headings || track.id.team == self.team {
                 if let Some(h) = headings[j] {
+                    let dt = t - track.heading_t;
+                    track.turn_rate = match track.heading {
+                        Some(before) if dt > 0.0 && dt <= MAX_TURN_SPAN => {
+                            // Half the newest turn, half the rate before: a patch heading
+                            // is noisy.
+                            0.5 * track.turn_rate + 0.5 * normalize_angle(h - before) / dt
+                        }
+                        _ => 0.0,
+                    };
                     track.heading = Some(h);
+                    track.heading_t = t;
                 }
             }
             track.last_seen = t;
@@ -467,6 +499,8 @@ impl Tracker {
                 id,
                 position: found.position,
                 heading,
+                turn_rate: 0.0,
+                heading_t: t,
                 velocity: found.velocity,
                 last_seen: t,
                 filter: RobotFilter::moving(found.position, found.velocity, t, &noise),
@@ -594,5 +628,49 @@ impl Tracker {
             situation: Situation::default(),
             restart: None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use field::{FieldProfile, RobotDetection};
+
+    #[test]
+    fn a_prediction_turns_a_turning_robot_on_and_leaves_the_tracker_as_it_was() {
+        let profile = FieldProfile::Robocup97.profile();
+        let mut tracker = Tracker::new(
+            TeamColor::Blue,
+            &profile,
+            TrackerConfig::for_profile(&profile),
+        );
+        let id = RobotId::new(TeamColor::Blue, 0);
+        tracker.reset(0.0, &[(id, Pose::new(0.0, 0.0, 0.0))], None);
+        // Turning on the spot at 3 rad/s, seen every frame.
+        let period = profile.frame_period();
+        let frame = |k: u32| DetectionFrame {
+            t: k as f64 * period,
+            balls: Vec::new(),
+            robots: vec![RobotDetection {
+                team: TeamColor::Blue,
+                x: 0.0,
+                y: 0.0,
+                orientation_rad: Some(3.0 * k as f64 * period),
+                id: None,
+            }],
+        };
+        for k in 1..=10 {
+            tracker.update(&frame(k), 1.0);
+        }
+        let seen = tracker.update(&frame(11), 1.0);
+        let later = 13.0 * period;
+        let predicted = tracker.predicted(later, 1.0);
+        let heading = predicted.ours[0].heading.unwrap_or(f64::NAN);
+        // Two frames on at 3 rad/s: 0.2 rad further than last seen.
+        assert!((heading - 3.0 * later).abs() < 0.02, "{heading}");
+        assert!((predicted.t - later).abs() < 1e-12);
+        // The tracker itself has not moved on: the next frame is taken as before.
+        let again = tracker.update(&frame(11), 1.0);
+        assert_eq!(again.ours[0].heading, seen.ours[0].heading);
     }
 }
