@@ -257,7 +257,7 @@ impl Tracker {
     /// The world model predicted to time `t` from what the tracker knows, without taking
     /// a frame (a camera frame lost or still on its way: the team decides on where its
     /// tracks' motion has taken them since, not on the last frame over again). Headings
-    /// turn on at their measured rate, for at most [`MAX_TURN_SPAN`].
+    /// turn on at their measured rate, for at most `MAX_TURN_SPAN` (0.2 s).
     pub fn predicted(&self, t: f64, attack_sign: f64) -> WorldModel {
         let mut ahead = self.clone();
         let nothing = DetectionFrame {
