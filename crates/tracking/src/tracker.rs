@@ -87,8 +87,13 @@ pub struct TrackerConfig {
     /// A match farther than this many standard deviations is held back until the next
     /// frame's match, as far out, agrees with it.
     pub suspicious_sigmas: f64,
-    /// Frames unseen after which a robot is lost and must be found again.
+    /// Frames that arrived without a sighting of a robot after which it is lost and must
+    /// be found again. A frame that never arrived (dropped by the camera or the network)
+    /// is no evidence that a robot has gone: it only widens the gate.
     pub robot_lost_frames: u32,
+    /// Longest time a robot may go unseen, frames arrived or not, before it is lost, s:
+    /// after a blackout the robots have gone where no prediction follows them.
+    pub robot_lost_s: f64,
     /// Consecutive frames on a consistent course that find a lost robot again, and how
     /// far from its course a sighting may lie, mm.
     pub robot_confirm_frames: u32,
@@ -115,6 +120,7 @@ impl Default for TrackerConfig {
             gate_sigmas: 6.0,
             suspicious_sigmas: 3.0,
             robot_lost_frames: 3,
+            robot_lost_s: 0.2,
             robot_confirm_frames: 3,
             robot_confirm_tolerance: 20.0,
             ball: BallTrackerConfig::default(),
@@ -156,12 +162,22 @@ struct RobotTrack {
     heading_t: f64,
     velocity: Vec2,
     last_seen: f64,
+    /// Frames that arrived since `last_seen` without a sighting of this robot.
+    missed: u32,
     /// The motion filter of [`Association::Gated`].
     filter: RobotFilter,
     /// The search for this robot while it is lost.
     search: Confirmation,
     /// The last match, held back because it lay far out in the gate, and its time.
     held_back: Option<(Vec2, f64)>,
+}
+
+impl RobotTrack {
+    /// Lost, to be found again rather than matched frame by frame: unseen in more than
+    /// `robot_lost_frames` frames that arrived, or for longer than `robot_lost_s`.
+    fn is_lost(&self, t: f64, config: &TrackerConfig) -> bool {
+        self.missed >= config.robot_lost_frames || t - self.last_seen > config.robot_lost_s
+    }
 }
 
 /// Longest span a heading's turn rate is measured over, and predicted over, s.
@@ -233,6 +249,7 @@ impl Tracker {
                 heading_t: t,
                 velocity: Vec2::zeros(),
                 last_seen: t,
+                missed: 0,
                 filter: RobotFilter::at(pose.position, t, &self.config.motion_noise()),
                 search: Confirmation::default(),
                 held_back: None,
@@ -317,12 +334,11 @@ impl Tracker {
             // is not matched frame by frame: it has to be found again (below).
             Association::Gated | Association::Optimal => {
                 let r = &self.robots[tracks[k]];
-                let unseen = unseen_frames(r);
-                if unseen > config.robot_lost_frames as f64 {
+                if r.is_lost(t, &config) {
                     0.0
                 } else {
                     let sigma = r.filter.innovation_sigma(t, &noise);
-                    (config.gate_sigmas * sigma).min(config.max_displacement * unseen)
+                    (config.gate_sigmas * sigma).min(config.max_displacement * unseen_frames(r))
                 }
             }
         };
@@ -435,6 +451,14 @@ impl Tracker {
         if config.association.filtered() {
             self.find_lost_robots(&tracks[..], &points[..], &ids, &matches, t);
         }
+        for &i in tracks.iter() {
+            let track = &mut self.robots[i];
+            track.missed = if track.last_seen < t {
+                track.missed.saturating_add(1)
+            } else {
+                0
+            };
+        }
         if config.use_ids {
             self.welcome_newcomers(team, &points[..], &headings[..], &ids, &matches, t);
         }
@@ -503,6 +527,7 @@ impl Tracker {
                 heading_t: t,
                 velocity: found.velocity,
                 last_seen: t,
+                missed: 0,
                 filter: RobotFilter::moving(found.position, found.velocity, t, &noise),
                 search: Confirmation::default(),
                 held_back: None,
@@ -537,10 +562,10 @@ impl Tracker {
         let mut offers: Vec<(f64, usize, crate::confirmation::Candidate)> = Vec::new();
         for &i in tracks {
             let track = &mut self.robots[i];
-            let unseen = ((t - track.last_seen) / period).round();
-            if unseen <= config.robot_lost_frames as f64 {
+            if !track.is_lost(t, &config) {
                 continue;
             }
+            let unseen = ((t - track.last_seen) / period).round();
             let reach = config.max_displacement * unseen;
             let last = track.position;
             let number = track.id.number;

@@ -62,6 +62,11 @@ struct Run {
 }
 
 fn run(seed: u64, config: TrackerConfig) -> Run {
+    run_losing(seed, config, 0.0)
+}
+
+/// [`run`] with each camera frame lost with probability `loss` (the tracker not updated).
+fn run_losing(seed: u64, config: TrackerConfig, loss: f64) -> Run {
     let profile = FieldProfile::Robocup97.profile();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let noise = DetectionNoise::default();
@@ -73,9 +78,13 @@ fn run(seed: u64, config: TrackerConfig) -> Run {
     let (mut ball_close, mut ball_worst, mut ball_always_known) = (0usize, 0.0f64, true);
     let mut heading_errors = Vec::new();
     let frames = 30 * 60;
+    let mut loss_rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed + 1000);
     for frame in 1..=frames {
         let state = truth(frame as f64 / 30.0);
         let detections = perception::detect(&state, &profile.field, &noise, &mut rng);
+        if loss > 0.0 && rand::RngExt::random_bool(&mut loss_rng, loss) {
+            continue;
+        }
         let model = tracker.update(&detections, 1.0);
         final_error = 0.0;
         for estimate in model.ours.iter().chain(&model.opponents) {
@@ -114,6 +123,26 @@ fn run(seed: u64, config: TrackerConfig) -> Run {
         ball_close: ball_close as f64 / frames as f64,
         ball_worst,
         ball_always_known,
+    }
+}
+
+/// The camera loses 30 % of its frames (`--faults vision-dropout=0.3`).
+#[test]
+fn identities_survive_lost_frames() {
+    let profile = FieldProfile::Robocup97.profile();
+    for seed in 1..=4 {
+        let r = run_losing(seed, TrackerConfig::for_profile(&profile), 0.3);
+        eprintln!(
+            "seed {seed} (30 % of frames lost): robots within 30 mm {:.4}, final error {:.1} mm; ball worst {:.1} mm",
+            r.robots_close, r.final_error, r.ball_worst
+        );
+        // A frame that never arrived is no sighting missed: counted as one, every robot
+        // was lost at once after three frames lost in a row (a share of 0.58 to 0.79 on
+        // these seeds). Robots turning this tightly (600 mm/s on 180 mm circles) among
+        // this test's spurious detections still slip out of the gate now and then.
+        assert!(r.robots_close > 0.8, "seed {seed}: {}", r.robots_close);
+        assert!(r.ball_always_known, "seed {seed}");
+        assert!(r.ball_worst < 100.0, "seed {seed}: {}", r.ball_worst);
     }
 }
 
