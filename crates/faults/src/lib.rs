@@ -19,7 +19,8 @@
 //! seeded: the same spec and seed inject the same faults.
 //!
 //! [`Injector`] applies a spec frame by frame and counts what it injected; [`DelayLine`]
-//! holds frames back by a delay (shared with any other latency model).
+//! holds frames back by a delay (shared with any other latency model). The frames are
+//! detection frames (a camera, SSL vision) or any other [`Feed`] (FIRASim's state).
 
 mod delay;
 mod spec;
@@ -52,20 +53,41 @@ pub struct FaultCounts {
     pub brain_crashes: u64,
 }
 
+/// What a feed of frames carries, as the faults see it.
+pub trait Feed {
+    /// When the frame was captured, s of match time.
+    fn t(&self) -> f64;
+    /// Removes everything seen in the frame (a blackout); whether anything was.
+    fn black_out(&mut self) -> bool;
+}
+
+impl Feed for DetectionFrame {
+    fn t(&self) -> f64 {
+        self.t
+    }
+
+    fn black_out(&mut self) -> bool {
+        let seen = !self.balls.is_empty() || !self.robots.is_empty();
+        self.balls.clear();
+        self.robots.clear();
+        seen
+    }
+}
+
 /// Applies a [`FaultSpec`] to one team's loop, frame by frame.
 #[derive(Debug, Clone)]
-pub struct Injector {
+pub struct Injector<F = DetectionFrame> {
     spec: FaultSpec,
     rng: ChaCha8Rng,
-    line: DelayLine<DetectionFrame>,
+    line: DelayLine<F>,
     /// Capture time of the newest frame handed on (later frames only go on).
     last_delivered: f64,
     crashed: Vec<bool>,
     counts: FaultCounts,
 }
 
-impl Injector {
-    pub fn new(spec: FaultSpec, seed: u64) -> Injector {
+impl<F: Feed> Injector<F> {
+    pub fn new(spec: FaultSpec, seed: u64) -> Injector<F> {
         let crashes = spec.faults.len();
         Injector {
             spec,
@@ -89,8 +111,8 @@ impl Injector {
     /// The camera frame captured at `frame.t` goes through the faults; the answer is the
     /// frame that reaches the tracker now (at `frame.t`), if any. `None`: nothing
     /// arrived this frame (lost, or still on its way); the tracker learns nothing new.
-    pub fn perceive(&mut self, mut frame: DetectionFrame) -> Option<DetectionFrame> {
-        let now = frame.t;
+    pub fn perceive(&mut self, mut frame: F) -> Option<F> {
+        let now = frame.t();
         let mut delay: f64 = 0.0;
         let mut lost = false;
         for fault in &self.spec.faults {
@@ -99,11 +121,7 @@ impl Injector {
                     lost |= self.rng.random::<f64>() < probability;
                 }
                 Fault::Blackout { at, length } if within(now, at, length) => {
-                    if !frame.balls.is_empty() || !frame.robots.is_empty() {
-                        self.counts.frames_blacked_out += 1;
-                    }
-                    frame.balls.clear();
-                    frame.robots.clear();
+                    self.counts.frames_blacked_out += u64::from(frame.black_out());
                 }
                 Fault::Jitter { max } => delay += max * self.rng.random::<f64>(),
                 Fault::LatencySpike {
@@ -127,14 +145,14 @@ impl Injector {
         // The newest frame that has arrived; older ones that arrived with it are stale.
         let mut newest = None;
         for arrived in self.line.arrived(now) {
-            if arrived.t <= self.last_delivered {
+            if arrived.t() <= self.last_delivered {
                 self.counts.frames_lost += 1; // overtaken by a later frame
                 continue;
             }
             if newest.is_some() {
                 self.counts.frames_lost += 1; // superseded in the same frame
             }
-            self.last_delivered = arrived.t;
+            self.last_delivered = arrived.t();
             newest = Some(arrived);
         }
         newest
@@ -164,6 +182,15 @@ impl Injector {
             }
         }
         true
+    }
+
+    /// Whether robot `number` is dead at match time `t` (its battery gone: it stops, and
+    /// a simulator that holds commands must stop it).
+    pub fn is_dead(&self, t: f64, number: u8) -> bool {
+        self.spec
+            .faults
+            .iter()
+            .any(|f| matches!(*f, Fault::DeadRobot { robot, at } if robot == number && t >= at))
     }
 
     /// The referee placed robots and ball: frames still on their way show a world that
@@ -267,7 +294,7 @@ mod tests {
 
     #[test]
     fn radio_bursts_and_dead_robots_keep_commands_from_their_robots() {
-        let mut injector = Injector::new(
+        let mut injector: Injector = Injector::new(
             FaultSpec::parse("radio-burst=0.5s/10s,dead-robot=3@20s").unwrap(),
             1,
         );
@@ -291,7 +318,8 @@ mod tests {
 
     #[test]
     fn a_brain_crashes_once_when_its_time_comes() {
-        let mut injector = Injector::new(FaultSpec::parse("brain-crash=2@30s").unwrap(), 1);
+        let mut injector: Injector =
+            Injector::new(FaultSpec::parse("brain-crash=2@30s").unwrap(), 1);
         assert!(injector.crashes_due(29.9).is_empty());
         assert_eq!(injector.crashes_due(30.0), vec![2]);
         assert!(injector.crashes_due(31.0).is_empty());

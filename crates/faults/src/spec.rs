@@ -162,6 +162,19 @@ impl FaultSpec {
         self.faults.iter().any(Fault::strikes_vision)
     }
 
+    /// For a served simulator (`sim --serve`), whose clients' brains are not ours to
+    /// crash: the spec, or why it cannot be served.
+    pub fn for_served_simulator(&self) -> Result<&FaultSpec, &'static str> {
+        if self
+            .faults
+            .iter()
+            .any(|f| matches!(f, Fault::BrainCrash { .. }))
+        {
+            return Err("--faults: brain-crash strikes our own brains (match, tournament), not a served simulator's clients");
+        }
+        Ok(self)
+    }
+
     /// The robot numbers the spec names (dead robots, crashed brains).
     pub fn robots(&self) -> impl Iterator<Item = u8> + '_ {
         self.faults.iter().filter_map(|f| match *f {

@@ -120,3 +120,72 @@ fn three_minutes_of_vss_play() -> Result<(), String> {
     assert_eq!(served["bad_datagrams"], 0);
     Ok(())
 }
+
+#[test]
+fn faults_on_our_firasim_lose_and_empty_environments() {
+    use vss::prost::Message;
+    let bin = env!("CARGO_BIN_EXE_robosoccer");
+    let environments = UdpSocket::bind("127.0.0.1:0").unwrap();
+    environments
+        .set_read_timeout(Some(std::time::Duration::from_secs(3)))
+        .unwrap();
+    let to = environments.local_addr().unwrap().to_string();
+    let packets = format!("127.0.0.1:{}", free_port());
+    let serve = Command::new(bin)
+        .args([
+            "sim",
+            "--serve",
+            "--protocol",
+            "firasim",
+            "--field",
+            "vss-3v3",
+            "--duration",
+            "5",
+            "--speed",
+            "5",
+            "--faults",
+            "vision-dropout=0.5,blackout=1s@2s,dead-robot=1@1s",
+            "--environment-to",
+            &to,
+            "--packets",
+            &packets,
+            "--json",
+        ])
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (mut received, mut empty) = (0u64, 0u64);
+    let mut buf = [0u8; 65_536];
+    while let Ok((n, _)) = environments.recv_from(&mut buf) {
+        let environment = vss::Environment::decode(&buf[..n]).unwrap();
+        received += 1;
+        let frame = environment.frame.unwrap_or_default();
+        empty += u64::from(frame.ball.is_none() && frame.robots_blue.is_empty());
+    }
+    let out = serve.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let served: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let steps = served["steps"].as_u64().unwrap();
+    let lost = served["faults"]["frames_lost"].as_u64().unwrap();
+    assert!((steps / 3..steps * 2 / 3).contains(&lost), "{served}");
+    assert_eq!(served["environments"].as_u64().unwrap(), steps - lost);
+    assert_eq!(received, steps - lost, "{served}");
+    // One second of blackout in five, half of it lost: some 30 empty environments.
+    assert!((10..=63).contains(&empty), "{empty} empty; {served}");
+    assert!(served["faults"]["frames_blacked_out"].as_u64().unwrap() >= empty);
+    // A brain crash is no fault of a served simulator.
+    let refused = Command::new(bin)
+        .args([
+            "sim",
+            "--serve",
+            "--protocol",
+            "firasim",
+            "--field",
+            "vss-3v3",
+        ])
+        .args(["--faults", "brain-crash=1@1s", "--duration", "1"])
+        .output()
+        .unwrap();
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("brain-crash"));
+}

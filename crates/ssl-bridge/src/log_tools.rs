@@ -182,7 +182,7 @@ pub fn publish(
         };
         let t0 = *first.get_or_insert(record.timestamp_ns);
         if speed > 0.0 {
-            let due = (record.timestamp_ns - t0) as f64 / 1e9 / speed;
+            let due = ssl::log::seconds_between(t0, record.timestamp_ns) / speed;
             let ahead = due - started.elapsed().as_secs_f64();
             if ahead > 0.0 {
                 std::thread::sleep(Duration::from_secs_f64(ahead));

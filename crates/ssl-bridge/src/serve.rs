@@ -87,17 +87,10 @@ fn to_command(c: &proto::RobotCommand, heading: f64) -> Option<RobotCommand> {
 
 /// Serves until the match (or `duration`) is over.
 pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
-    if config
+    config
         .faults
-        .faults
-        .iter()
-        .any(|f| matches!(f, faults::Fault::BrainCrash { .. }))
-    {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "--faults: brain-crash strikes our own brains (match, tournament), not a served simulator's clients",
-        ));
-    }
+        .for_served_simulator()
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e))?;
     let profile = config.field.profile();
     let n = profile.robots_per_team;
     let frames = vec![RobotFrame::Base; n];

@@ -36,12 +36,17 @@ pub struct ServeConfig {
     pub duration: Option<f64>,
     /// The network interface for multicast (any when `None`).
     pub interface: Option<std::net::Ipv4Addr>,
+    /// Faults struck on the published `Environment`s and on blue's commands (`--faults`;
+    /// no `brain-crash`: the brains are the clients').
+    pub faults: faults::FaultSpec,
 }
 
 /// What the server did.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct ServeReport {
     pub steps: u64,
+    /// `Environment`s sent (one a step, less what `--faults` lost).
+    pub environments: u64,
     /// Wheel commands applied, blue and yellow.
     pub commands: [u64; 2],
     /// Datagrams that were not a `Packet`, or commands for robots that are not there.
@@ -52,6 +57,36 @@ pub struct ServeReport {
     pub distance_m: [f64; 2],
     /// Simulated steps per wall-clock second.
     pub steps_per_second: f64,
+    /// What `--faults` injected.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub faults: Option<faults::FaultCounts>,
+}
+
+/// One `Environment` on its way to the clients, as the faults see it: captured at `t`
+/// (match time); a blackout empties its frame.
+#[derive(Debug, Clone)]
+struct Published {
+    t: f64,
+    environment: vss::Environment,
+}
+
+impl faults::Feed for Published {
+    fn t(&self) -> f64 {
+        self.t
+    }
+
+    fn black_out(&mut self) -> bool {
+        let Some(frame) = self.environment.frame.as_mut() else {
+            return false;
+        };
+        let seen = frame.ball.is_some()
+            || !frame.robots_blue.is_empty()
+            || !frame.robots_yellow.is_empty();
+        frame.ball = None;
+        frame.robots_blue.clear();
+        frame.robots_yellow.clear();
+        seen
+    }
 }
 
 /// The simulation and what FIRASim keeps beside it: the held wheel speeds and the
@@ -63,6 +98,8 @@ struct Game {
     held: Vec<(RobotId, RobotCommand)>,
     off: Vec<RobotId>,
     wheel_radius: f64,
+    /// The faults on blue's radio and on the published frames.
+    injector: Option<faults::Injector<Published>>,
 }
 
 impl Game {
@@ -86,6 +123,8 @@ impl Game {
             referee,
             held: Vec::new(),
             off: Vec::new(),
+            injector: (!config.faults.is_empty())
+                .then(|| faults::Injector::new(config.faults.clone(), config.seed)),
         }
     }
 
@@ -111,6 +150,14 @@ impl Game {
             if self.sim.robot_ids().all(|r| r != id) {
                 good = false;
                 continue;
+            }
+            // Blue's radio: a command lost in a burst leaves the robot on its held wheel
+            // speeds, as FIRASim's robots keep them; a dead robot hears nothing.
+            let t = self.sim.time();
+            if let (Some(injector), TeamColor::Blue) = (self.injector.as_mut(), team) {
+                if !injector.reaches(t, id.number) {
+                    continue;
+                }
             }
             let command = RobotCommand::Wheels {
                 left: vss::convert::rim_speed(c.wheel_left, self.wheel_radius),
@@ -182,9 +229,16 @@ impl Game {
 
     /// One FIRASim step: the held commands, two physics steps, the referee.
     fn step(&mut self) {
+        let t = self.sim.time();
         for (id, command) in &self.held {
             if !self.off.contains(id) {
-                let _ = self.sim.command(*id, *command);
+                let dead = id.team == TeamColor::Blue
+                    && self
+                        .injector
+                        .as_ref()
+                        .is_some_and(|i| i.is_dead(t, id.number));
+                let command = if dead { RobotCommand::STOP } else { *command };
+                let _ = self.sim.command(*id, command);
             }
         }
         self.sim.step_frame();
@@ -222,6 +276,10 @@ fn team_frames(profile: &field::Profile) -> Vec<RobotFrame> {
 
 /// Serves until `duration` (forever when `None`).
 pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
+    config
+        .faults
+        .for_served_simulator()
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e))?;
     let duration = config.duration.unwrap_or(f64::INFINITY);
     // The embedded referee plays one half as long as the serve (FIRASim has no halves).
     let mut game = Game::new(config, duration.min(1e9));
@@ -287,9 +345,24 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
         let step_ms = (report.steps as f64 * STEP * 1000.0)
             .round()
             .min(u32::MAX as f64) as u32;
-        let bytes = game.environment(step_ms).encode_to_vec();
-        for to in &config.environment_to {
-            let _ = out.send_to(&bytes, to);
+        let environment = game.environment(step_ms);
+        // The faults: an Environment lost, blacked out or late sends nothing this step,
+        // or an older one.
+        let environment = match game.injector.as_mut() {
+            None => Some(environment),
+            Some(injector) => injector
+                .perceive(Published {
+                    t: state.t,
+                    environment,
+                })
+                .map(|p| p.environment),
+        };
+        if let Some(environment) = environment {
+            let bytes = environment.encode_to_vec();
+            for to in &config.environment_to {
+                let _ = out.send_to(&bytes, to);
+            }
+            report.environments += 1;
         }
         if !config.lockstep {
             let due = report.steps as f64 / RATE / speed;
@@ -304,6 +377,7 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
         game.referee.score(TeamColor::Yellow),
     ];
     report.steps_per_second = report.steps as f64 / started.elapsed().as_secs_f64().max(1e-9);
+    report.faults = game.injector.as_ref().map(|i| i.counts());
     Ok(report)
 }
 
@@ -325,6 +399,7 @@ mod tests {
             lockstep: false,
             duration: Some(1.0),
             interface: None,
+            faults: faults::FaultSpec::default(),
         }
     }
 
@@ -418,6 +493,81 @@ mod tests {
         assert!(!game.take(&nan.encode_to_vec(), &mut report, &mut heard));
         assert!(game.held.is_empty());
         assert_eq!(game.environment(0), before);
+    }
+
+    fn blue_drives(game: &mut Game) {
+        let packet = vss::Packet {
+            cmd: Some(vss::Commands {
+                robot_commands: (0..3)
+                    .map(|id| vss::Command {
+                        id,
+                        yellowteam: false,
+                        wheel_left: 20.0,
+                        wheel_right: 20.0,
+                    })
+                    .collect(),
+            }),
+            replace: None,
+        };
+        let (mut report, mut heard) = (ServeReport::default(), [false; 2]);
+        assert!(game.take(&packet.encode_to_vec(), &mut report, &mut heard));
+    }
+
+    #[test]
+    fn a_dead_robot_stops_and_hears_nothing_while_the_others_drive_on() {
+        let faults = faults::FaultSpec::parse("dead-robot=1@0.5s").unwrap();
+        let mut game = Game::new(&ServeConfig { faults, ..config() }, 10.0);
+        blue_drives(&mut game);
+        let pose = |game: &Game, n| {
+            game.sim
+                .state()
+                .robot(RobotId::new(TeamColor::Blue, n))
+                .unwrap()
+                .pose
+                .position
+        };
+        for _ in 0..45 {
+            game.step();
+        }
+        let (dead_at, alive_at) = (pose(&game, 1), pose(&game, 2));
+        // Commands again after its death: they never reach it.
+        blue_drives(&mut game);
+        for _ in 0..60 {
+            game.step();
+        }
+        let rolled = (pose(&game, 1) - dead_at).norm();
+        let drove = (pose(&game, 2) - alive_at).norm();
+        assert!(rolled < 60.0, "the dead robot coasted {rolled} mm");
+        assert!(drove > 200.0, "the live one drove {drove} mm");
+        let counts = game.injector.as_ref().unwrap().counts();
+        assert_eq!(counts.commands_to_dead, 1);
+    }
+
+    #[test]
+    fn dropped_and_blacked_out_environments_are_counted_and_blackouts_are_empty() {
+        let faults = faults::FaultSpec::parse("vision-dropout=0.3,blackout=0.5s@1s").unwrap();
+        let mut injector: faults::Injector<Published> = faults::Injector::new(faults, 3);
+        let mut game = Game::new(&config(), 10.0);
+        let (mut sent, mut empty) = (0, 0);
+        for step in 1..=180 {
+            game.step();
+            let published = Published {
+                t: game.sim.time(),
+                environment: game.environment(step * 16),
+            };
+            if let Some(p) = injector.perceive(published) {
+                sent += 1;
+                let frame = p.environment.frame.unwrap();
+                if frame.ball.is_none() && frame.robots_blue.is_empty() {
+                    empty += 1;
+                }
+            }
+        }
+        let counts = injector.counts();
+        assert_eq!(sent + counts.frames_lost, 180);
+        assert!((30..80).contains(&counts.frames_lost), "{counts:?}");
+        assert!(counts.frames_blacked_out > 0 && empty as u64 <= counts.frames_blacked_out);
+        assert!(empty > 10, "{empty} empty environments");
     }
 
     #[test]

@@ -142,6 +142,7 @@ fn a_foreign_firasim_client_plays_on_our_server() {
         lockstep: false,
         duration: Some(30.0),
         interface: None,
+        faults: Default::default(),
     };
     let server = std::thread::spawn(move || vss_bridge::serve::serve(&config));
     std::thread::sleep(Duration::from_millis(300));

@@ -60,6 +60,7 @@ fn two_clients_play_a_minute_through_our_firasim_in_lockstep() {
         lockstep: true,
         duration: Some(60.0),
         interface: None,
+        faults: Default::default(),
     })
     .unwrap();
     // For docs/vss.md (speed is not asserted): lock-step steps a second with two clients.
@@ -95,6 +96,7 @@ fn lockstep_with_nobody_heard_never_waits() {
         lockstep: true,
         duration: Some(60.0),
         interface: None,
+        faults: Default::default(),
     })
     .unwrap();
     // Nobody sent commands: each of the 3750 steps went ahead at once (at 200 ms a wait

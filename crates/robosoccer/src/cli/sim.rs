@@ -58,8 +58,8 @@ pub struct SimArgs {
     /// The network interface (IPv4 address) for multicast.
     #[arg(long)]
     interface: Option<std::net::Ipv4Addr>,
-    /// Faults struck on the published vision and on blue's commands (SSL protocol), as
-    /// for `match --faults` but without brain-crash.
+    /// Faults struck on the published vision (SSL detections, FIRASim environments) and
+    /// on blue's commands, as for `match --faults` but without brain-crash.
     #[arg(long, value_name = "SPEC", default_value = "", value_parser = super::args::parse_faults)]
     faults: faults::FaultSpec,
     #[arg(long)]
@@ -123,9 +123,6 @@ fn serve_firasim(args: SimArgs, field: field::FieldProfile) -> ExitCode {
     if args.vision == ServeVision::Camera {
         return fail("--vision camera is for the SSL protocol", 2);
     }
-    if !args.faults.is_empty() {
-        return fail("--faults is for the SSL protocol", 2);
-    }
     let config = vss_bridge::serve::ServeConfig {
         field,
         seed: args.seed,
@@ -135,6 +132,7 @@ fn serve_firasim(args: SimArgs, field: field::FieldProfile) -> ExitCode {
         lockstep: args.lockstep,
         duration: args.duration,
         interface: args.interface,
+        faults: args.faults,
     };
     match vss_bridge::serve::serve(&config) {
         Ok(report) => {
