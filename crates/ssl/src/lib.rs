@@ -46,10 +46,33 @@ pub fn to_json(name: &str, payload: &[u8]) -> Option<serde_json::Value> {
     to_json_in(DESCRIPTORS, name, payload)
 }
 
-/// [`to_json`] over another encoded descriptor set (the VSS crate's, for one).
-pub fn to_json_in(descriptors: &[u8], name: &str, payload: &[u8]) -> Option<serde_json::Value> {
-    use prost_reflect::{DescriptorPool, DynamicMessage, SerializeOptions};
+/// The pool of an encoded descriptor set, decoded once per set: decoding it costs far
+/// more than decoding a message (a log dump converts every record).
+fn descriptor_pool(descriptors: &'static [u8]) -> Option<prost_reflect::DescriptorPool> {
+    use prost_reflect::DescriptorPool;
+    use std::sync::{Mutex, OnceLock};
+    type Pools = Mutex<Vec<(usize, DescriptorPool)>>;
+    static POOLS: OnceLock<Pools> = OnceLock::new();
+    let key = descriptors.as_ptr() as usize;
+    let pools = POOLS.get_or_init(|| Mutex::new(Vec::new()));
+    // A poisoned lock only means another thread panicked mid-push: the list is whole.
+    let mut pools = pools.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, pool)) = pools.iter().find(|(k, _)| *k == key) {
+        return Some(pool.clone());
+    }
     let pool = DescriptorPool::decode(descriptors).ok()?;
+    pools.push((key, pool.clone()));
+    Some(pool)
+}
+
+/// [`to_json`] over another encoded descriptor set (the VSS crate's, for one).
+pub fn to_json_in(
+    descriptors: &'static [u8],
+    name: &str,
+    payload: &[u8],
+) -> Option<serde_json::Value> {
+    use prost_reflect::{DynamicMessage, SerializeOptions};
+    let pool = descriptor_pool(descriptors)?;
     let descriptor = pool.get_message_by_name(name)?;
     let message = DynamicMessage::decode(descriptor, payload).ok()?;
     let options = SerializeOptions::new().use_proto_field_name(true);

@@ -167,14 +167,26 @@ fn read_full(reader: &mut impl Read, buf: &mut [u8]) -> io::Result<usize> {
     Ok(got)
 }
 
+/// Seconds from the log timestamp `from_ns` to `to_ns`: the difference of two hostile
+/// timestamps does not fit an `i64`.
+pub fn seconds_between(from_ns: i64, to_ns: i64) -> f64 {
+    (i128::from(to_ns) - i128::from(from_ns)) as f64 / 1e9
+}
+
 /// Opens a log file, plain or gzip (told by its first two bytes, whatever its name).
 pub fn open(path: &std::path::Path) -> Result<LogReader<Box<dyn Read>>, LogError> {
-    let mut file = io::BufReader::new(std::fs::File::open(path)?);
-    let gzip = io::BufRead::fill_buf(&mut file)?.starts_with(&[0x1f, 0x8b]);
-    let reader: Box<dyn Read> = if gzip {
-        Box::new(flate2::read::GzDecoder::new(file))
+    from_reader(io::BufReader::new(std::fs::File::open(path)?))
+}
+
+/// A log read from `reader`, plain or gzip (told by its first two bytes).
+pub fn from_reader<'a, R: io::BufRead + 'a>(
+    mut reader: R,
+) -> Result<LogReader<Box<dyn Read + 'a>>, LogError> {
+    let gzip = reader.fill_buf()?.starts_with(&[0x1f, 0x8b]);
+    let reader: Box<dyn Read + 'a> = if gzip {
+        Box::new(flate2::read::GzDecoder::new(reader))
     } else {
-        Box::new(file)
+        Box::new(reader)
     };
     LogReader::new(reader)
 }

@@ -27,5 +27,5 @@ pub use live::ViewError;
 pub use message::{
     Control, Detections, EventView, Frame, RobotView, Scene, ServerMessage, Timeline,
 };
-pub use recording::{load_recording, Recording};
+pub use recording::{load_recording, read_recording, Recording};
 pub use server::{Viewer, ViewerError, ViewerStats};

@@ -23,22 +23,29 @@ pub struct Recording {
 /// the game controller), whichever `path` is.
 pub fn load_recording(path: &Path) -> Result<Recording, ViewError> {
     let name = path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|e| ViewError::Read {
+        path: name.clone(),
+        reason: format!("cannot read: {e}"),
+    })?;
+    read_recording(std::io::BufReader::new(file), &name)
+}
+
+/// [`load_recording`] from any reader; `name` names it in errors.
+pub fn read_recording(mut reader: impl BufRead, name: &str) -> Result<Recording, ViewError> {
+    let name = name.to_string();
     let read_error = |reason: String| ViewError::Read {
         path: name.clone(),
         reason,
     };
-    let mut file = std::io::BufReader::new(
-        std::fs::File::open(path).map_err(|e| read_error(format!("cannot read: {e}")))?,
-    );
-    let head = file
+    let head = reader
         .fill_buf()
         .map_err(|e| read_error(format!("cannot read: {e}")))?;
     let ssl = head.starts_with(b"SSL_LOG_FILE") || head.starts_with(&[0x1f, 0x8b]);
     let mut recording = if ssl {
-        let log = ssl::log::open(path).map_err(|e| read_error(e.to_string()))?;
+        let log = ssl::log::from_reader(reader).map_err(|e| read_error(e.to_string()))?;
         ssl_recording(log, &name)?
     } else {
-        our_recording(file, &name)?
+        our_recording(reader, &name)?
     };
     if recording.frames.is_empty() {
         return Err(ViewError::Empty(name));
@@ -124,7 +131,7 @@ fn ssl_recording<R: std::io::Read>(
     for record in log {
         let record = record.map_err(|e| read_error(e.to_string()))?;
         let origin = *t0.get_or_insert(record.timestamp_ns);
-        let t = (record.timestamp_ns - origin) as f64 / 1e9;
+        let t = ssl::log::seconds_between(origin, record.timestamp_ns);
         match record.kind {
             ssl::log::types::VISION_2014 => {
                 let Ok(packet) = ssl::proto::SslWrapperPacket::decode(&record.payload[..]) else {

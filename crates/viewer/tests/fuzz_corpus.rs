@@ -11,3 +11,11 @@ mod viewer_control;
 fn viewer_control_corpus_decodes_without_panic() {
     corpus::replay("viewer_control", viewer_control::run);
 }
+
+#[path = "../../../fuzz/harness/recording.rs"]
+mod recording;
+
+#[test]
+fn recording_corpus_reads_without_panic() {
+    corpus::replay("recording", recording::run);
+}

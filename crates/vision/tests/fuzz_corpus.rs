@@ -11,3 +11,19 @@ mod vision_toml;
 fn vision_toml_corpus_decodes_without_panic() {
     corpus::replay("vision_toml", vision_toml::run);
 }
+
+#[path = "../../../fuzz/harness/png_image.rs"]
+mod png_image;
+
+#[test]
+fn png_image_corpus_decodes_without_panic() {
+    corpus::replay("png_image", png_image::run);
+}
+
+#[path = "../../../fuzz/harness/camera_image.rs"]
+mod camera_image;
+
+#[test]
+fn camera_image_corpus_decodes_without_panic() {
+    corpus::replay("camera_image", camera_image::run);
+}
