@@ -495,15 +495,16 @@ mod tests {
         assert_eq!(game.environment(0), before);
     }
 
-    fn blue_drives(game: &mut Game) {
+    /// Every blue robot gets wheel speeds `left`, `right` (rad/s).
+    fn blue_drives(game: &mut Game, left: f64, right: f64) {
         let packet = vss::Packet {
             cmd: Some(vss::Commands {
                 robot_commands: (0..3)
                     .map(|id| vss::Command {
                         id,
                         yellowteam: false,
-                        wheel_left: 20.0,
-                        wheel_right: 20.0,
+                        wheel_left: left,
+                        wheel_right: right,
                     })
                     .collect(),
             }),
@@ -517,7 +518,7 @@ mod tests {
     fn a_dead_robot_stops_and_hears_nothing_while_the_others_drive_on() {
         let faults = faults::FaultSpec::parse("dead-robot=1@0.5s").unwrap();
         let mut game = Game::new(&ServeConfig { faults, ..config() }, 10.0);
-        blue_drives(&mut game);
+        blue_drives(&mut game, 20.0, 20.0);
         let pose = |game: &Game, n| {
             game.sim
                 .state()
@@ -531,7 +532,7 @@ mod tests {
         }
         let (dead_at, alive_at) = (pose(&game, 1), pose(&game, 2));
         // Commands again after its death: they never reach it.
-        blue_drives(&mut game);
+        blue_drives(&mut game, 20.0, 20.0);
         for _ in 0..60 {
             game.step();
         }
@@ -574,22 +575,7 @@ mod tests {
     fn the_same_seed_plays_the_same_game() {
         let run = || {
             let mut game = Game::new(&config(), 10.0);
-            let mut report = ServeReport::default();
-            let mut heard = [false; 2];
-            let packet = vss::Packet {
-                cmd: Some(vss::Commands {
-                    robot_commands: (0..3)
-                        .map(|id| vss::Command {
-                            id,
-                            yellowteam: false,
-                            wheel_left: 30.0,
-                            wheel_right: 25.0,
-                        })
-                        .collect(),
-                }),
-                replace: None,
-            };
-            game.take(&packet.encode_to_vec(), &mut report, &mut heard);
+            blue_drives(&mut game, 30.0, 25.0);
             for _ in 0..200 {
                 game.step();
             }
