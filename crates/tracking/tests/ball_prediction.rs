@@ -145,3 +145,70 @@ fn after_a_wall_bounce_the_prediction_recovers() {
     assert!(medians[2].1 < 25.0, "{:?}", medians[2]);
     assert!(medians[3..].iter().all(|m| m.1 < 20.0), "{medians:?}");
 }
+
+/// Seconds after a kick (the ball's course turned at speed) until the tracker follows the
+/// new course (within 30 mm and 150 mm/s), with each camera frame lost with probability
+/// `loss`.
+fn follow_after_kick(seed: u64, loss: f64) -> f64 {
+    let profile = FieldProfile::Robocup97.profile();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut lose = rand_chacha::ChaCha8Rng::seed_from_u64(seed + 500);
+    let mut sim = Simulator::new(&profile, [&[], &[]], SimConfig::default(), seed);
+    let f = profile.field;
+    sim.place_ball(Vec2::new(-400.0, -200.0), Vec2::new(600.0, 300.0));
+    let noise = DetectionNoise {
+        miss_rate: 0.0,
+        spurious_per_frame: 0.0,
+        ..DetectionNoise::default()
+    };
+    let mut tracker = BallTracker::new(BallTrackerConfig::default(), &profile);
+    let kick_frame = 30;
+    for k in 0..120 {
+        if k == kick_frame {
+            let at = sim.state().ball.position;
+            let angle = 1.0 + 4.0 * rng.random::<f64>();
+            sim.place_ball(at, Vec2::new(angle.cos(), angle.sin()) * 1500.0);
+        }
+        let state = sim.state();
+        let frame = perception::detect(&state, &f, &noise, &mut rng);
+        let lost = k > 3 && lose.random::<f64>() < loss;
+        if !lost {
+            let sightings: Vec<Vec2> = frame.balls.iter().map(|b| Vec2::new(b.x, b.y)).collect();
+            tracker.update(state.t, &sightings);
+            if k > kick_frame {
+                let followed = tracker.filter().is_some_and(|b| {
+                    (b.position() - state.ball.position).norm() < 30.0
+                        && (b.velocity() - state.ball.velocity).norm() < 150.0
+                });
+                if followed {
+                    return (k - kick_frame) as f64 / profile.camera_rate;
+                }
+            }
+        }
+        sim.step_frame();
+    }
+    f64::INFINITY
+}
+
+#[test]
+fn a_kicked_ball_is_followed_through_lost_frames() {
+    let mut every = Vec::new();
+    let mut lossy = Vec::new();
+    for seed in 1..=20 {
+        every.push(follow_after_kick(seed, 0.0));
+        lossy.push(follow_after_kick(seed, 0.3));
+    }
+    let worst = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    eprintln!(
+        "after a kick, followed in: every frame median {:.3} s worst {:.3} s; 30 % lost median {:.3} s worst {:.3} s",
+        median(every.clone()),
+        worst(&every),
+        median(lossy.clone()),
+        worst(&lossy)
+    );
+    // A change of course is believed within a few frames; with frames lost, within a few
+    // of those that arrive.
+    assert!(worst(&every) <= 0.101, "{every:?}");
+    assert!(median(lossy.clone()) <= 0.15, "{lossy:?}");
+    assert!(worst(&lossy) <= 0.5, "{lossy:?}");
+}
