@@ -38,6 +38,20 @@ fn spawn_play(team: &str, name: &str, environment: &str, commands: &str) -> Chil
         .unwrap()
 }
 
+/// `robosoccer sim --serve --protocol firasim --field vss-3v3`, to be given the rest.
+fn serve_firasim() -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_robosoccer"));
+    command.args([
+        "sim",
+        "--serve",
+        "--protocol",
+        "firasim",
+        "--field",
+        "vss-3v3",
+    ]);
+    command
+}
+
 #[test]
 fn two_firasim_clients_play_three_minutes_through_our_firasim() {
     for attempt in 1..=3 {
@@ -50,19 +64,12 @@ fn two_firasim_clients_play_three_minutes_through_our_firasim() {
 }
 
 fn three_minutes_of_vss_play() -> Result<(), String> {
-    let bin = env!("CARGO_BIN_EXE_robosoccer");
     let [eb, ey, packets] = [0; 3].map(|_| format!("127.0.0.1:{}", free_port()));
     let mut blue = spawn_play("blue", "cmunited", &eb, &packets);
     let mut yellow = spawn_play("yellow", "chaser", &ey, &packets);
     std::thread::sleep(std::time::Duration::from_millis(300));
-    let serve = Command::new(bin)
+    let serve = serve_firasim()
         .args([
-            "sim",
-            "--serve",
-            "--protocol",
-            "firasim",
-            "--field",
-            "vss-3v3",
             "--lockstep",
             "--duration",
             "180",
@@ -124,21 +131,14 @@ fn three_minutes_of_vss_play() -> Result<(), String> {
 #[test]
 fn faults_on_our_firasim_lose_and_empty_environments() {
     use vss::prost::Message;
-    let bin = env!("CARGO_BIN_EXE_robosoccer");
     let environments = UdpSocket::bind("127.0.0.1:0").unwrap();
     environments
         .set_read_timeout(Some(std::time::Duration::from_secs(3)))
         .unwrap();
     let to = environments.local_addr().unwrap().to_string();
     let packets = format!("127.0.0.1:{}", free_port());
-    let serve = Command::new(bin)
+    let serve = serve_firasim()
         .args([
-            "sim",
-            "--serve",
-            "--protocol",
-            "firasim",
-            "--field",
-            "vss-3v3",
             "--duration",
             "5",
             "--speed",
@@ -174,15 +174,7 @@ fn faults_on_our_firasim_lose_and_empty_environments() {
     assert!((10..=63).contains(&empty), "{empty} empty; {served}");
     assert!(served["faults"]["frames_blacked_out"].as_u64().unwrap() >= empty);
     // A brain crash is no fault of a served simulator.
-    let refused = Command::new(bin)
-        .args([
-            "sim",
-            "--serve",
-            "--protocol",
-            "firasim",
-            "--field",
-            "vss-3v3",
-        ])
+    let refused = serve_firasim()
         .args(["--faults", "brain-crash=1@1s", "--duration", "1"])
         .output()
         .unwrap();
