@@ -118,6 +118,8 @@ pub struct Match {
     events: Vec<MatchEvent>,
     /// Commands a brain produced that the simulator refused (not finite).
     refused_commands: u64,
+    /// Kicks that sent the ball, per team (robots with a kicker only).
+    kicks: [u64; 2],
     /// Each team's tracker checked against the truth (`detections` perception).
     audits: [IdentityAudit; 2],
     /// The last frame's detections (`detections` perception).
@@ -233,6 +235,7 @@ impl Match {
             seen_resets: 0,
             events: Vec::new(),
             refused_commands: 0,
+            kicks: [0, 0],
             audits: Default::default(),
             last_detections: None,
             camera: None,
@@ -420,12 +423,19 @@ impl Match {
         self.strike_brains(state.t);
         let mut decided: Vec<(RobotId, RobotCommand)> = Vec::new();
         let mut team_events: Vec<(TeamColor, TeamEvent)> = Vec::new();
+        // Kicks asked for by brains in this process (robots with a kicker only); brains
+        // in agent processes send motion commands only.
+        let mut kicks: Vec<(RobotId, f64)> = Vec::new();
         match &mut self.agents {
             None => {
                 for color in TeamColor::BOTH {
                     let model = &models[color.index()];
                     for (number, brain) in self.brains[color.index()].iter_mut().enumerate() {
-                        decided.push((RobotId::new(color, number as u8), brain.decide(model)));
+                        let id = RobotId::new(color, number as u8);
+                        decided.push((id, brain.decide(model)));
+                        if self.profile.robot.kick_speed.is_some() {
+                            kicks.extend(brain.kick(model).map(|speed| (id, speed)));
+                        }
                         team_events.extend(brain.take_events().into_iter().map(|e| (color, e)));
                     }
                 }
@@ -471,6 +481,12 @@ impl Match {
         }
         self.watch_recovery(&models[0], &state);
         self.models = Some(models);
+        for (id, speed) in kicks {
+            // A kick travels with its robot's command: none for a command the radio lost.
+            if decided.iter().any(|(robot, _)| *robot == id) && self.sim.kick(id, speed) {
+                self.kicks[id.team.index()] += 1;
+            }
+        }
         for (id, command) in decided {
             if self.sim.command(id, command).is_err() {
                 self.refused_commands += 1;
@@ -665,6 +681,11 @@ impl Match {
     /// How each team's tracker kept identities (blue, yellow); all zero in `truth`.
     pub fn audits(&self) -> &[IdentityAudit; 2] {
         &self.audits
+    }
+
+    /// Kicks that sent the ball, per team ([`TeamColor::index`]).
+    pub fn kicks(&self) -> [u64; 2] {
+        self.kicks
     }
 
     pub fn refused_commands(&self) -> u64 {

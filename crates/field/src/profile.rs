@@ -204,7 +204,8 @@ pub struct Frames {
     pub goalkeeper: RobotFrame,
 }
 
-/// A differential-drive robot: the CMUnited-97 one, or the VSS one.
+/// A differential-drive robot: the CMUnited-97 one, the SSL one (driven as a
+/// differential-drive robot), or the VSS one.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RobotModel {
     /// Distance between the two wheels, mm.
@@ -212,16 +213,23 @@ pub struct RobotModel {
     /// Wheel radius, mm, where the robot is known to that detail (the VSS robot: wheel
     /// speeds on its wire are in rad/s); `None` for the CMUnited-97 robots.
     pub wheel_radius: Option<f64>,
-    /// Top wheel speed, mm/s (from the paper's 30 mm-per-frame association bound).
+    /// Top wheel speed, mm/s (for the CMUnited-97 robot, from the paper's 30 mm-per-frame
+    /// association bound).
     pub top_speed: f64,
     /// Bound on each wheel speed controller's acceleration, mm/s^2.
     pub wheel_acceleration: f64,
+    /// The speed the skills drive at on a straight path (the control law's base speed
+    /// `alpha`), mm/s: at most the top speed, the rest is left for turning.
+    pub cruise_speed: f64,
     /// kg.
     pub mass: f64,
     /// Tyre-to-floor friction coefficient: bounds the force the wheels can push with.
     pub traction: f64,
     /// A robot that has heard no command for this long stops, seconds.
     pub command_timeout: f64,
+    /// The fastest kick of the robot's kicker, mm/s; `None` for robots without one (the
+    /// CMUnited-97 and VSS robots knock the ball by driving through it).
+    pub kick_speed: Option<f64>,
 }
 
 impl RobotModel {
@@ -250,6 +258,10 @@ pub struct BallSpec {
     pub wall_restitution: f64,
     /// Coefficient of restitution against a robot's frame.
     pub robot_restitution: f64,
+    /// Fastest the ball is ever sent on this field, mm/s: by a knock where robots carry
+    /// no kicker, by a kick (the SSL rules' 6.5 m/s) where they do. The trackers search
+    /// this far for a ball that has changed course.
+    pub top_speed: f64,
 }
 
 impl BallSpec {
@@ -322,9 +334,11 @@ impl Profile {
             wheel_radius: None,
             top_speed: 900.0,
             wheel_acceleration: 2500.0,
+            cruise_speed: 900.0,
             mass: 0.68,
             traction: 0.8,
             command_timeout: 0.5,
+            kick_speed: None,
         };
         // FIRASim's robot: a 75 mm cube with 20 mm wheels on the body's sides, 1 kg. Its
         // speed is VSS's (about 1.5 m/s), kept under the association bound of 30 mm a
@@ -334,9 +348,27 @@ impl Profile {
             wheel_radius: Some(20.0),
             top_speed: 1500.0,
             wheel_acceleration: 5000.0,
+            // The speed the team was measured at in VSS (docs/vss.md).
+            cruise_speed: 900.0,
             mass: 1.0,
             traction: 0.8,
             command_timeout: 0.5,
+            kick_speed: None,
+        };
+        // An SSL robot driven as a differential-drive robot: wheels at its rim (160 mm
+        // apart on a 180 mm body) and the speed and acceleration of today's SSL robots,
+        // of the order of 2 m/s and 3 m/s^2 (grSim's and real ones go faster still), and a
+        // kicker up to the rules' 6.5 m/s.
+        let ssl_robot = RobotModel {
+            wheel_base: 160.0,
+            wheel_radius: None,
+            top_speed: 2000.0,
+            wheel_acceleration: 3000.0,
+            cruise_speed: 2000.0,
+            mass: 2.5,
+            traction: 0.8,
+            command_timeout: 0.5,
+            kick_speed: Some(6500.0),
         };
         let cmunited_frames = Frames {
             player: RobotFrame::Base,
@@ -373,7 +405,7 @@ impl Profile {
             stuck_ball_time: 5.0,
             ..rules
         };
-        let golf_ball = |diameter, mass| BallSpec {
+        let golf_ball = |diameter, mass, top_speed| BallSpec {
             diameter,
             mass,
             rolling_deceleration: 350.0,
@@ -381,6 +413,7 @@ impl Profile {
             rolling_fraction: 5.0 / 7.0,
             wall_restitution: 0.7,
             robot_restitution: 0.5,
+            top_speed,
         };
         let cmunited = (
             cmunited_robot,
@@ -389,8 +422,8 @@ impl Profile {
             rules,
             30.0,
         );
-        // The SSL robots are round and larger; they drive as the CMUnited-97 robot.
-        let ssl = (cmunited_robot, ssl_frames, cmunited_markers, rules, 30.0);
+        // The SSL robots are round and larger.
+        let ssl = (ssl_robot, ssl_frames, cmunited_markers, rules, 30.0);
         // FIRASim steps 16 ms at a time and sends one frame a step.
         let vss = (vss_robot, vss_frames, vss_markers, vss_rules, 62.5);
         // An overhead camera of 640 x 480 px centred on the field at `px_per_mm`.
@@ -414,7 +447,7 @@ impl Profile {
                         goal_area_depth: 150.0,
                         goal_area_width: 800.0,
                     },
-                    golf_ball(42.7, 0.046),
+                    golf_ball(42.7, 0.046, 3000.0),
                     5,
                     cmunited,
                     Some(Calibration::default()),
@@ -431,7 +464,7 @@ impl Profile {
                         goal_area_depth: 1000.0,
                         goal_area_width: 2000.0,
                     },
-                    golf_ball(43.0, 0.046),
+                    golf_ball(43.0, 0.046, 6500.0),
                     6,
                     ssl,
                     None,
@@ -448,7 +481,7 @@ impl Profile {
                         goal_area_depth: 1800.0,
                         goal_area_width: 3600.0,
                     },
-                    golf_ball(43.0, 0.046),
+                    golf_ball(43.0, 0.046, 6500.0),
                     11,
                     ssl,
                     None,
@@ -468,7 +501,7 @@ impl Profile {
                         goal_area_depth: 150.0,
                         goal_area_width: 700.0,
                     },
-                    golf_ball(43.0, 0.043),
+                    golf_ball(43.0, 0.043, 3000.0),
                     3,
                     vss,
                     // 1700 x 1300 mm with the goals: 578 x 442 px.
@@ -486,7 +519,7 @@ impl Profile {
                         goal_area_depth: 150.0,
                         goal_area_width: 500.0,
                     },
-                    golf_ball(43.0, 0.043),
+                    golf_ball(43.0, 0.043, 3000.0),
                     5,
                     vss,
                     // 2500 x 1800 mm with the goals: 600 x 432 px.

@@ -239,6 +239,44 @@ impl Simulator {
         self.ball_motion.place([velocity.x, velocity.y]);
     }
 
+    /// Robot `id` kicks the ball at `speed` (mm/s, at most its kicker's fastest) along
+    /// its heading, if it has a kicker and the ball is at its front, touching it or
+    /// within 10 mm. True when the ball was kicked.
+    pub fn kick(&mut self, id: RobotId, speed: f64) -> bool {
+        let Some(fastest) = self.profile.robot.kick_speed else {
+            return false;
+        };
+        let Some(robot) = self.robots.iter().find(|r| r.id == id) else {
+            return false;
+        };
+        let (Some(body), Some(ball)) = (
+            self.world.bodies.get(robot.body),
+            self.world.bodies.get(self.ball_body),
+        ) else {
+            return false;
+        };
+        let heading = body.rotation().angle() as f64;
+        let facing = Vec2::new(heading.cos(), heading.sin());
+        let to_ball = Vec2::new(
+            mm(ball.translation().x - body.translation().x),
+            mm(ball.translation().y - body.translation().y),
+        );
+        let ahead = to_ball.dot(&facing);
+        let lateral = facing.perp(&to_ball);
+        // The kicker spans the middle of the front: a ball at the corner of a box frame, or
+        // well round the side of a round one, is not in front of it.
+        let reach = robot.frame.length() / 2.0 + self.profile.ball.radius() + 10.0;
+        if ahead <= 0.0 || ahead > reach || lateral.abs() > 0.35 * robot.frame.width() {
+            return false;
+        }
+        let velocity = facing * speed.clamp(0.0, fastest);
+        if let Some(ball) = self.world.bodies.get_mut(self.ball_body) {
+            // Set, not placed: the ball motion sees a hit and slides before it rolls.
+            ball.set_linvel(Vector::new(phys(velocity.x), phys(velocity.y)), true);
+        }
+        true
+    }
+
     fn robot_mut(&mut self, id: RobotId) -> Result<&mut SimRobot, SimError> {
         self.robots
             .iter_mut()

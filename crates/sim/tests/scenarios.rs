@@ -344,3 +344,51 @@ fn a_ball_that_does_not_move_for_ten_seconds_is_placed_on_the_centre_line() {
     let ball = sim.state().ball.position;
     assert!((ball - Vec2::new(x, y)).norm() < 0.1);
 }
+
+#[test]
+fn an_ssl_robot_kicks_the_ball_at_its_front_along_its_heading() {
+    let p = FieldProfile::SslB.profile();
+    let reach = p.frames.player.length() / 2.0 + p.ball.radius();
+    let heading = 0.5_f64;
+    let facing = Vec2::new(heading.cos(), heading.sin());
+    let kicked = |ball: Vec2, speed: f64| {
+        let mut sim = Simulator::new(&p, [&[p.frames.player][..], &[]], SimConfig::default(), 7);
+        sim.place_robot(blue(0), Pose::new(0.0, 0.0, heading))
+            .unwrap();
+        sim.place_ball(ball, Vec2::zeros());
+        let fired = sim.kick(blue(0), speed);
+        sim.step();
+        (fired, sim.state().ball.velocity)
+    };
+    // At the front: off at the kick's speed (less a step's sliding), along the heading;
+    // never faster than the kicker's fastest.
+    let (fired, v) = kicked(facing * (reach + 2.0), 4000.0);
+    assert!(fired);
+    assert!((v.norm() - 4000.0).abs() < 50.0, "{v:?}");
+    assert!(v.normalize().dot(&facing) > 0.999, "{v:?}");
+    let (_, v) = kicked(facing * (reach + 2.0), 20_000.0);
+    assert!(
+        v.norm() <= p.robot.kick_speed.unwrap_or(0.0) + 1e-6,
+        "{v:?}"
+    );
+    // Behind the robot, beside it, or out of reach: no kick.
+    let side = Vec2::new(-facing.y, facing.x);
+    for ball in [
+        -facing * (reach + 2.0),
+        side * (reach + 2.0),
+        facing * (reach + 60.0),
+    ] {
+        let (fired, v) = kicked(ball, 4000.0);
+        assert!(!fired && v.norm() < 1.0, "{ball:?}: {v:?}");
+    }
+}
+
+#[test]
+fn a_robot_without_a_kicker_cannot_kick() {
+    let p = profile();
+    assert!(p.robot.kick_speed.is_none());
+    let mut sim = one_robot_world();
+    let front = sim.state().robots[0].pose.position + Vec2::new(80.0, 0.0);
+    sim.place_ball(front, Vec2::zeros());
+    assert!(!sim.kick(blue(0), 3000.0));
+}

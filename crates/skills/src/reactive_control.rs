@@ -50,6 +50,21 @@ impl Default for ControlGains {
     }
 }
 
+impl ControlGains {
+    /// The defaults for `model`: its cruise speed as the base speed, and a slow-down
+    /// radius that leaves room to stop from it (with a margin of a fifth), never under
+    /// the default's 200 mm.
+    pub fn for_robot(model: &RobotModel) -> ControlGains {
+        let defaults = ControlGains::default();
+        let stopping = model.cruise_speed.powi(2) / (2.0 * model.wheel_acceleration);
+        ControlGains {
+            alpha: model.cruise_speed,
+            slow_radius: defaults.slow_radius.max(1.2 * stopping),
+            ..defaults
+        }
+    }
+}
+
 /// The paper's control law for a target at angle `theta` from the heading:
 /// (translational, rotational) velocity.
 pub fn reactive_velocity(theta: f64, gains: &ControlGains) -> (f64, f64) {
@@ -147,6 +162,16 @@ pub fn within_limits(command: RobotCommand, model: &RobotModel) -> RobotCommand 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn gains_for_a_robot_drive_at_its_cruise_speed_and_leave_room_to_stop() {
+        let cmunited = field::FieldProfile::Robocup97.profile().robot;
+        assert_eq!(ControlGains::for_robot(&cmunited), ControlGains::default());
+        let ssl = field::FieldProfile::SslB.profile().robot;
+        let g = ControlGains::for_robot(&ssl);
+        assert_eq!(g.alpha, ssl.cruise_speed);
+        assert!(g.slow_radius >= ssl.cruise_speed.powi(2) / (2.0 * ssl.wheel_acceleration));
+    }
 
     #[test]
     fn a_target_ahead_gives_full_forward_speed() {

@@ -6,8 +6,6 @@
 //! - [`play`]: a team as an SSL client (`robosoccer play`): SSL vision and the game
 //!   controller in, the paper's tracking (Section 3.2-3.3) and brains (Section 4) on it,
 //!   commands out to grSim, the ER-Force simulator or `sim --serve`.
-//! - [`kicker`]: the SSL robot's kicker, fired when the paper's kick decision (Section 4.1)
-//!   faces its aim with the ball at the front.
 //! - [`serve`]: our simulator as an SSL simulator for other software (`robosoccer sim
 //!   --serve`).
 //! - [`log`]: our matches written as SSL log files (`robosoccer match --log`).
@@ -16,7 +14,6 @@
 //! The next league's bridge (VSS: FIRASim, VSSReferee) belongs beside this one, in
 //! `crates/vss-bridge`.
 
-pub mod kicker;
 pub mod log;
 pub mod log_tools;
 pub mod play;

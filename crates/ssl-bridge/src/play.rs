@@ -3,7 +3,6 @@
 //! simulator as the simulation protocol's local velocity (forward, left = 0, angular: the
 //! differential drive still obeys its non-holonomic constraint) or as grSim packets.
 
-use crate::kicker::{kick_speed, KickerConfig};
 use field::{DetectionFrame, FieldProfile, RobotCommand, TeamColor};
 use serde::Serialize;
 use ssl::prost::Message;
@@ -41,9 +40,10 @@ pub struct PlayConfig {
     pub interface: Option<std::net::Ipv4Addr>,
     /// Serve the web viewer here: the team's own picture of the game.
     pub view: Option<SocketAddr>,
-    /// Use the robots' kicker (SSL robots have one; the paper's had none); `None` plays
-    /// as the paper's robots did, knocking the ball by driving through it.
-    pub kicker: Option<KickerConfig>,
+    /// Use the robots' kicker (SSL robots have one; the paper's had none) when the
+    /// brains ask for a kick ([`team::Brain::kick`]); `false` plays as the paper's
+    /// robots did, knocking the ball by driving through it.
+    pub kick: bool,
 }
 
 #[derive(Debug, Clone, Default, Serialize)]
@@ -96,9 +96,13 @@ fn keep_distance(
         position: me.position,
         heading: me.heading?,
     };
-    skills::go_to_point(&pose, target, &skills::ControlGains::default())
-        .ok()
-        .map(|c| skills::within_limits(c, &profile.robot))
+    skills::go_to_point(
+        &pose,
+        target,
+        &skills::ControlGains::for_robot(&profile.robot),
+    )
+    .ok()
+    .map(|c| skills::within_limits(c, &profile.robot))
 }
 
 /// The restart a game controller's command leaves to the teams to line up for: its
@@ -278,11 +282,10 @@ pub fn play(
                 decided
             };
             let (v, omega) = velocity(command, profile.robot.wheel_base);
-            let kick = match (&config.kicker, halted || keep_away) {
-                (Some(kicker), false) => {
-                    kick_speed(&model, n as u8, brain.thought().as_ref(), kicker)
-                }
-                _ => None,
+            let kick = if config.kick && !(halted || keep_away) {
+                brain.kick(&model).map(|mm_per_s| mm_per_s / 1000.0)
+            } else {
+                None
             };
             report.kick_commands += u64::from(kick.is_some());
             commands.push((n as u32, v / 1000.0, omega, kick));

@@ -26,7 +26,7 @@ impl Team for Chaser {
     fn brain(&self, number: u8, profile: &Profile) -> Box<dyn Brain> {
         Box::new(ChaserBrain {
             number,
-            gains: ControlGains::default(),
+            gains: ControlGains::for_robot(&profile.robot),
             model: profile.robot,
             reach: profile.frames.player.length() / 2.0 + profile.ball.radius(),
         })
@@ -56,7 +56,21 @@ impl Brain for ChaserBrain {
             .map(|c| within_limits(c, &self.model))
             .unwrap_or(RobotCommand::STOP)
     }
+
+    /// With a kicker, a chaser kicks whenever the ball is at its front, wherever it faces
+    /// (as the ball chasers of SSL simulators' examples do).
+    fn kick(&mut self, world: &WorldModel) -> Option<f64> {
+        let top = self.model.kick_speed?;
+        let (me, ball) = (world.robot(self.number)?, world.ball?);
+        let heading = me.heading?;
+        let to_ball = ball.position - me.position;
+        let off = field::normalize_angle(to_ball.y.atan2(to_ball.x) - heading);
+        (to_ball.norm() <= self.reach + 40.0 && off.abs() < 0.3).then_some(CHASER_KICK.min(top))
+    }
 }
+
+/// A chaser's kick, mm/s.
+const CHASER_KICK: f64 = 4000.0;
 
 /// Where to drive to push the ball at `ball` towards `goal`: through the ball when
 /// behind it, to a point behind it otherwise, around it when it is in the way.
@@ -100,5 +114,36 @@ mod tests {
         let target = push_target(Vec2::new(80.0, 5.0), Vec2::zeros(), goal, 81.0);
         // Goes to the side it is already on, not through the ball.
         assert!(target.y > 60.0, "{target:?}");
+    }
+
+    #[test]
+    fn with_a_kicker_it_kicks_the_ball_at_its_front_and_without_one_never() {
+        use field::{BallState, FieldProfile, Pose, RobotId, RobotState, TeamColor, WorldState};
+        for (name, kicks) in [(FieldProfile::SslB, true), (FieldProfile::Robocup97, false)] {
+            let profile = name.profile();
+            let reach = profile.frames.player.length() / 2.0 + profile.ball.radius();
+            let world = |ball: Vec2| {
+                let state = WorldState {
+                    t: 0.0,
+                    ball: BallState {
+                        position: ball,
+                        velocity: Vec2::zeros(),
+                    },
+                    robots: vec![RobotState {
+                        id: RobotId::new(TeamColor::Blue, 0),
+                        pose: Pose::new(0.0, 0.0, 0.0),
+                        velocity: Vec2::zeros(),
+                        angular_velocity: 0.0,
+                        frame: profile.frames.player,
+                    }],
+                };
+                WorldModel::from_truth(&state, &profile, TeamColor::Blue, 1.0)
+            };
+            let mut brain = Chaser.brain(0, &profile);
+            let front = world(Vec2::new(reach + 5.0, 0.0));
+            assert_eq!(brain.kick(&front).is_some(), kicks, "{name}");
+            // Beside it: it turns to the ball first.
+            assert_eq!(brain.kick(&world(Vec2::new(0.0, reach + 5.0))), None);
+        }
     }
 }

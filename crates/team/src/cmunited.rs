@@ -18,6 +18,7 @@ use crate::ablation::{Ablations, Idea};
 use crate::evaluation::{best_kick, kick_options, Kick};
 use crate::formation::{LockerRoom, PositionClass, Tactics};
 use crate::goalkeeper::goalkeeper_target;
+use crate::kicker::KickerConfig;
 use crate::modes::{Mode, Modes};
 use crate::roles::Roles;
 use crate::{Brain, KickOption, KickThought, Team, TeamEvent, Thought};
@@ -202,7 +203,7 @@ impl CmunitedBrain {
             roles,
             modes: Modes::default(),
             unsticker: Unsticker::default(),
-            gains: ControlGains::default(),
+            gains: ControlGains::for_robot(&profile.robot),
             model: profile.robot,
             field: profile.field,
             bodies: Bodies {
@@ -562,9 +563,12 @@ impl CmunitedBrain {
         let goal = Vec2::new(f.half_length() + f.goal_depth / 2.0, 0.0);
         let clear_line = -f.half_length() + self.tactics().clear_depth;
         // An opponent dribbling the ball towards our goal (touching it, on its far side)
-        // cannot be stopped head-on: knock the ball sideways off its line instead.
+        // cannot be stopped head-on: knock the ball sideways off its line instead. A robot
+        // with a kicker plays its kick (the kicker's shots and clearances): on the SSL
+        // field the sideways knock lost more (30 games, docs/ssl.md).
         let contact = self.bodies.robot_half_length + self.bodies.ball_radius;
         let dribbled = self.tactics().tackle_sideways > 0.0
+            && self.model.kick_speed.is_none()
             && world.opponents.iter().any(|o| {
                 let rel = o.position - ball.position;
                 rel.norm() < contact + self.tactics().tackle_reach && rel.x > 0.0
@@ -792,6 +796,14 @@ impl Brain for CmunitedBrain {
 
     fn thought(&self) -> Option<Thought> {
         Some(self.thought.clone().turned(self.attack_sign))
+    }
+
+    fn kick(&mut self, world: &WorldModel) -> Option<f64> {
+        self.model.kick_speed?;
+        // The thought in field coordinates, as the world model's.
+        let thought = Brain::thought(self);
+        let number = u8::try_from(self.number).ok()?;
+        crate::kicker::kick_speed(world, number, thought.as_ref(), &KickerConfig::default())
     }
 }
 

@@ -11,6 +11,8 @@
 //! - [`formation`]: positions, formations and the locker-room agreement (TOML).
 //! - [`goalkeeper`]: the goalkeeper's place on its line, ahead of a shot.
 //! - [`idle`]: robots that stay where they are.
+//! - [`kicker`]: when a robot with a kicker (the SSL robots) kicks: the paper's kick
+//!   decision (section 4.1) faced with the ball at the front, and the chances it gives.
 //! - [`modes`]: the active, auxiliary and inactive modes, with hysteresis.
 //! - [`roles`]: which robot plays which position, and the paper's position switching.
 //! - [`cmunited`]: the CMUnited-97 team, from the building blocks below.
@@ -24,6 +26,7 @@ pub mod evaluation;
 pub mod formation;
 pub mod goalkeeper;
 pub mod idle;
+pub mod kicker;
 pub mod modes;
 pub mod roles;
 
@@ -47,6 +50,14 @@ pub trait Brain: Send {
     /// What the brain made of the last frame, for the viewer; `None` for brains that do
     /// not say.
     fn thought(&self) -> Option<Thought> {
+        None
+    }
+
+    /// The kick to go with this frame's command, mm/s, for a robot with a kicker
+    /// ([`field::RobotModel::kick_speed`]); called after [`Brain::decide`] on the same
+    /// world model. `None`: no kick (the default, and always for robots without one).
+    fn kick(&mut self, world: &WorldModel) -> Option<f64> {
+        let _ = world;
         None
     }
 }

@@ -140,12 +140,17 @@ impl TrackerConfig {
     }
 
     /// Defaults with the displacement bound of `profile`: top speed over frame rate, plus
-    /// a margin for noise.
+    /// a margin for noise; and the fastest ball its robots can send.
     pub fn for_profile(profile: &Profile) -> TrackerConfig {
+        let defaults = TrackerConfig::default();
         TrackerConfig {
             max_displacement: profile.robot.top_speed / profile.camera_rate + 10.0,
             robot_top_speed: profile.robot.top_speed,
-            ..TrackerConfig::default()
+            ball: BallTrackerConfig {
+                top_speed: profile.ball.top_speed,
+                ..defaults.ball
+            },
+            ..defaults
         }
     }
 }

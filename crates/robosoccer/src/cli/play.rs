@@ -126,7 +126,7 @@ pub fn run(args: PlayArgs) -> ExitCode {
         vision_timeout: std::time::Duration::from_secs(5),
         interface: args.interface,
         view: args.view,
-        kicker: (!args.no_kick).then(ssl_bridge::kicker::KickerConfig::default),
+        kick: !args.no_kick,
     };
     match ssl_bridge::play::play(&config, |addr| announce(addr, "")) {
         Ok(report) => {

@@ -1,0 +1,255 @@
+//! The SSL robot's kicker, driven by the paper's kick decision. The CMUnited-97 robots had
+//! none: they knocked the ball by driving through it, aimed by the obstruction-free index
+//! (paper section 4.1). SSL robots (and grSim's) carry one, so when the active robot
+//! faces the point its decision aims at with the ball at its front, it asks the
+//! simulator to kick: shots at full speed, passes at a speed the receiver can take.
+//!
+//! A differential-drive robot in a crowd seldom faces its chosen aim to a degree or two,
+//! so it also takes the chances the kicker gives: a robot facing the opponents' goal
+//! mouth shoots, and one with the ball in its own half facing upfield clears it, past
+//! the robots massed at the ball and towards its own forwards.
+
+use crate::Thought;
+use field::Vec2;
+use std::f64::consts::{PI, TAU};
+use tracking::WorldModel;
+
+/// When and how hard to kick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KickerConfig {
+    /// A shot's ball speed, mm/s (the SSL rules allow 6500).
+    pub shot_speed: f64,
+    /// A pass's ball speed, mm/s.
+    pub pass_speed: f64,
+    /// The ball must be at most this far from the robot's centre, mm: the kicker is at the
+    /// front (90 mm on an SSL robot) and the simulator kicks only a ball that touches it,
+    /// so a generous reach costs nothing.
+    pub reach: f64,
+    /// The heading may differ from the direction of the aim by this much, rad ...
+    pub aim_tolerance: f64,
+    /// ... and by no more than misses the aim by this much where it gets there, mm
+    /// (a far shot must be aimed finer: the goal's half width is 500 mm in Division B).
+    pub aim_window: f64,
+    /// A shot whatever the chosen aim: the heading's line crosses the opponents' goal
+    /// line this far inside a post or more, mm.
+    pub goal_margin: f64,
+    /// A clearance from the own half: the heading within this angle of straight
+    /// upfield, rad; `None` never clears.
+    pub clear_within: Option<f64>,
+    /// A clearance's ball speed, mm/s.
+    pub clear_speed: f64,
+}
+
+impl Default for KickerConfig {
+    fn default() -> Self {
+        KickerConfig {
+            shot_speed: 5000.0,
+            pass_speed: 3000.0,
+            reach: 200.0,
+            aim_tolerance: 0.2,
+            aim_window: 150.0,
+            goal_margin: 100.0,
+            clear_within: Some(1.0),
+            clear_speed: 4000.0,
+        }
+    }
+}
+
+/// The kick speed (mm/s) for robot `number` this frame, `None` for no kick.
+pub fn kick_speed(
+    model: &WorldModel,
+    number: u8,
+    thought: Option<&Thought>,
+    config: &KickerConfig,
+) -> Option<f64> {
+    let thought = thought?;
+    if thought.mode.as_deref() != Some("active") {
+        return None;
+    }
+    let chosen = thought.kick.as_ref()?.chosen;
+    let me = model.robot(number)?;
+    let heading = me.heading?;
+    let ball = model.ball?;
+    let facing = Vec2::new(heading.cos(), heading.sin());
+    let to_ball = ball.position - me.position;
+    let ahead = to_ball.dot(&facing);
+    if ahead <= 0.0 || to_ball.norm() > config.reach {
+        return None;
+    }
+    if faces_goal_mouth(model, ball.position, heading, config.goal_margin) {
+        return Some(config.shot_speed);
+    }
+    let to_aim = chosen.aim - ball.position;
+    if to_aim.norm() >= 1.0 {
+        let off = angle_between(to_aim.y.atan2(to_aim.x), heading);
+        let tolerance = config
+            .aim_tolerance
+            .min((config.aim_window / to_aim.norm()).atan());
+        if off.abs() <= tolerance {
+            return Some(match chosen.pass_to {
+                None => config.shot_speed,
+                Some(_) => config.pass_speed,
+            });
+        }
+    }
+    let upfield = if model.attack_sign >= 0.0 { 0.0 } else { PI };
+    let own_half = ball.position.x * model.attack_sign < 0.0;
+    match config.clear_within {
+        Some(within) if own_half && angle_between(upfield, heading).abs() <= within => {
+            Some(config.clear_speed)
+        }
+        _ => None,
+    }
+}
+
+/// `a - b`, normalised to (-pi, pi].
+fn angle_between(a: f64, b: f64) -> f64 {
+    (a - b + PI).rem_euclid(TAU) - PI
+}
+
+/// True when the line from `ball` along `heading` crosses the opponents' goal line
+/// between its posts, `margin` inside them.
+fn faces_goal_mouth(model: &WorldModel, ball: Vec2, heading: f64, margin: f64) -> bool {
+    let goal = model.opponent_goal();
+    let along = heading.cos() * model.attack_sign;
+    if along <= 0.0 {
+        return false;
+    }
+    let distance = (goal.x - ball.x).abs();
+    let y = ball.y + heading.tan() * (goal.x - ball.x);
+    // A ball already past the goal line, or one beside the post kicked along it, is no shot.
+    distance > 0.0 && (y - goal.y).abs() <= model.field.goal_width / 2.0 - margin
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{KickOption, KickThought};
+    use field::{BallState, FieldProfile, Pose, RobotFrame, RobotId, RobotState, TeamColor};
+    use std::f64::consts::FRAC_PI_4;
+
+    fn model(heading: f64, ball: Vec2) -> WorldModel {
+        model_at(Vec2::new(1000.0, 0.0), heading, ball)
+    }
+
+    fn model_at(me: Vec2, heading: f64, ball: Vec2) -> WorldModel {
+        let profile = FieldProfile::SslB.profile();
+        let state = field::WorldState {
+            t: 0.0,
+            ball: BallState {
+                position: ball,
+                velocity: Vec2::zeros(),
+            },
+            robots: vec![RobotState {
+                id: RobotId::new(TeamColor::Blue, 2),
+                pose: Pose::new(me.x, me.y, heading),
+                velocity: Vec2::zeros(),
+                angular_velocity: 0.0,
+                frame: RobotFrame::Base,
+            }],
+        };
+        WorldModel::from_truth(&state, &profile, TeamColor::Blue, 1.0)
+    }
+
+    fn thought(mode: &str, pass_to: Option<u8>) -> Thought {
+        let chosen = KickOption {
+            pass_to,
+            aim: Vec2::new(4500.0, 0.0),
+            value: 1.0,
+        };
+        Thought {
+            mode: Some(mode.into()),
+            kick: Some(KickThought {
+                chosen,
+                options: vec![chosen],
+            }),
+            ..Thought::default()
+        }
+    }
+
+    #[test]
+    fn kicks_only_the_ball_at_its_front_towards_the_aim() {
+        let config = KickerConfig::default();
+        let front = Vec2::new(1100.0, 0.0);
+        let shot = thought("active", None);
+        assert_eq!(
+            kick_speed(&model(0.0, front), 2, Some(&shot), &config),
+            Some(config.shot_speed)
+        );
+        // A pass to a robot up and to the left, faced.
+        let mut pass = thought("active", Some(4));
+        if let Some(kick) = pass.kick.as_mut() {
+            kick.chosen.aim = Vec2::new(3000.0, 2000.0);
+        }
+        let diagonal = FRAC_PI_4;
+        let at_front = Vec2::new(1000.0 + 70.0, 70.0);
+        assert_eq!(
+            kick_speed(&model(diagonal, at_front), 2, Some(&pass), &config),
+            Some(config.pass_speed)
+        );
+        // Facing away from the aim, the ball behind, too far, or not the active robot.
+        assert_eq!(
+            kick_speed(&model(1.0, front), 2, Some(&shot), &config),
+            None
+        );
+        let behind = Vec2::new(900.0, 0.0);
+        assert_eq!(
+            kick_speed(&model(0.0, behind), 2, Some(&shot), &config),
+            None
+        );
+        let far = Vec2::new(1500.0, 0.0);
+        assert_eq!(kick_speed(&model(0.0, far), 2, Some(&shot), &config), None);
+        let waiting = thought("auxiliary", None);
+        assert_eq!(
+            kick_speed(&model(0.0, front), 2, Some(&waiting), &config),
+            None
+        );
+        assert_eq!(kick_speed(&model(0.0, front), 2, None, &config), None);
+    }
+
+    #[test]
+    fn facing_the_goal_mouth_it_shoots_whatever_it_aimed_at() {
+        let config = KickerConfig::default();
+        // A pass was chosen, to a robot far to the left; the robot faces the goal mouth
+        // 3.5 m away, 300 mm from its centre.
+        let mut pass = thought("active", Some(4));
+        if let Some(kick) = pass.kick.as_mut() {
+            kick.chosen.aim = Vec2::new(2000.0, 2500.0);
+        }
+        let heading = (300.0f64).atan2(3400.0);
+        let world = model_at(Vec2::new(1000.0, 0.0), heading, Vec2::new(1100.0, 9.0));
+        assert_eq!(
+            kick_speed(&world, 2, Some(&pass), &config),
+            Some(config.shot_speed)
+        );
+        // Past the post (the goal is 1000 mm wide): no shot, and no clearance out of the
+        // opponents' half.
+        let wide = (700.0f64).atan2(3400.0);
+        let world = model_at(Vec2::new(1000.0, 0.0), wide, Vec2::new(1100.0, 20.0));
+        assert_eq!(kick_speed(&world, 2, Some(&pass), &config), None);
+    }
+
+    #[test]
+    fn in_its_own_half_facing_upfield_it_clears() {
+        let config = KickerConfig::default();
+        let mut pass = thought("active", Some(4));
+        if let Some(kick) = pass.kick.as_mut() {
+            kick.chosen.aim = Vec2::new(0.0, -2500.0);
+        }
+        let me = Vec2::new(-3000.0, 2000.0);
+        let world = model_at(me, 0.5, me + Vec2::new(88.0, 48.0));
+        assert_eq!(
+            kick_speed(&world, 2, Some(&pass), &config),
+            Some(config.clear_speed)
+        );
+        // Facing back towards its own goal it keeps the ball; without clearances, too.
+        let world = model_at(me, 2.5, me + Vec2::new(-80.0, 60.0));
+        assert_eq!(kick_speed(&world, 2, Some(&pass), &config), None);
+        let never = KickerConfig {
+            clear_within: None,
+            ..config
+        };
+        let world = model_at(me, 0.5, me + Vec2::new(88.0, 48.0));
+        assert_eq!(kick_speed(&world, 2, Some(&pass), &never), None);
+    }
+}
