@@ -114,7 +114,17 @@ impl Game {
         };
         let mut sim = Simulator::new(&profile, [&frames, &frames], sim_config, config.seed);
         let kickoff = [false, true].map(|k| profile.default_kickoff_positions(n, k));
-        let mut referee = Referee::new(&profile, duration, [kickoff.clone(), kickoff]);
+        // FIRASim has no halves: the embedded referee plays the whole serve as one half,
+        // so blue defends -x throughout (as under VSSReferee). With the profile's two
+        // halves it swapped the sides at half the duration.
+        let one_half = field::Profile {
+            rules: field::Rules {
+                halves: 1,
+                ..profile.rules
+            },
+            ..profile
+        };
+        let mut referee = Referee::new(&one_half, duration, [kickoff.clone(), kickoff]);
         referee.start(&mut sim);
         Game {
             wheel_radius: vss::convert::WHEEL_RADIUS,
@@ -430,6 +440,25 @@ mod tests {
         let after = game.sim.state().robot(id).unwrap().pose;
         let moved = (after.position - before.position).norm();
         assert!(moved > 200.0, "moved {moved} mm");
+    }
+
+    #[test]
+    fn blue_defends_minus_x_for_the_whole_serve() {
+        // A serve of 4 s: past its middle (where a two-half match swaps sides) a ball in
+        // the -x goal is still yellow's goal, and blue still attacks +x.
+        let mut game = Game::new(&config(), 4.0);
+        for _ in 0..150 {
+            game.step();
+        }
+        assert!(game.sim.time() > 2.0);
+        assert_eq!(game.referee.attack_sign(TeamColor::Blue), 1.0);
+        let f = game.profile.field;
+        game.sim
+            .place_ball(Vec2::new(-f.half_length() - 60.0, 0.0), Vec2::zeros());
+        game.step();
+        assert_eq!(game.referee.score(TeamColor::Yellow), 1);
+        assert_eq!(game.referee.score(TeamColor::Blue), 0);
+        assert_eq!(game.environment(0).goals_yellow, 1);
     }
 
     #[test]
