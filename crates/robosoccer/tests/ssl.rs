@@ -36,24 +36,27 @@ fn spawn_play(team: &str, name: &str, vision: &str, referee: &str, commands: &st
         .unwrap()
 }
 
-#[test]
-fn two_ssl_clients_play_a_minute_through_our_ssl_simulator() {
+/// Plays `seconds` of `field` through `sim --serve` (six times real time) with a cmunited
+/// and a chaser client, retried on other ports when a port was taken; the server's and
+/// the clients' reports.
+fn ssl_play(field: &str, seconds: u32) -> (Value, [Value; 2]) {
     // A free port found by binding and letting go can be taken by another test's
-    // ephemeral socket before the simulator binds it: then the minute is played again on
+    // ephemeral socket before the simulator binds it: then the game is played again on
     // other ports.
     for attempt in 1..=3 {
-        match a_minute_of_ssl_play() {
-            Ok(()) => return,
+        match ssl_play_once(field, seconds) {
+            Ok(reports) => return reports,
             Err(reason) if attempt < 3 => eprintln!("attempt {attempt}: {reason}"),
             Err(reason) => panic!("{reason}"),
         }
     }
+    unreachable!("the last attempt panics")
 }
 
-fn a_minute_of_ssl_play() -> Result<(), String> {
+fn ssl_play_once(field: &str, seconds: u32) -> Result<(Value, [Value; 2]), String> {
     let bin = env!("CARGO_BIN_EXE_robosoccer");
     let [vb, vy, rb, ry, cb, cy] = [0; 6].map(|_| format!("127.0.0.1:{}", free_port()));
-    // The clients listen first, then the simulator plays 60 s at six times real time.
+    // The clients listen first, then the simulator plays at six times real time.
     let mut blue = spawn_play("blue", "cmunited", &vb, &rb, &cb);
     let mut yellow = spawn_play("yellow", "chaser", &vy, &ry, &cy);
     std::thread::sleep(std::time::Duration::from_millis(300));
@@ -61,8 +64,10 @@ fn a_minute_of_ssl_play() -> Result<(), String> {
         .args([
             "sim",
             "--serve",
+            "--field",
+            field,
             "--duration",
-            "60",
+            &seconds.to_string(),
             "--speed",
             "6",
             "--vision-to",
@@ -91,17 +96,27 @@ fn a_minute_of_ssl_play() -> Result<(), String> {
     }
     assert!(serve.status.success(), "{stderr}");
     let served: Value = serde_json::from_slice(&serve.stdout).unwrap();
+    let report = |client: Child| {
+        let out = client.wait_with_output().unwrap();
+        assert!(out.status.success());
+        serde_json::from_slice::<Value>(&out.stdout).unwrap()
+    };
+    Ok((served, [report(blue), report(yellow)]))
+}
+
+#[test]
+fn two_ssl_clients_play_a_minute_through_our_ssl_simulator() {
+    let (served, clients) = ssl_play("robocup97", 60);
     assert_eq!(served["frames"], 1800);
     assert_eq!(served["bad_datagrams"], 0);
     for i in 0..2 {
-        // Both teams' commands arrived and moved their robots.
+        // Both teams' commands arrived and moved their robots; the paper's robots have
+        // no kicker.
         assert!(served["commands"][i].as_u64().unwrap() > 5000, "{served}");
         assert!(served["distance_m"][i].as_f64().unwrap() > 20.0, "{served}");
+        assert_eq!(served["kicks"][i], 0, "{served}");
     }
-    for client in [blue, yellow] {
-        let out = client.wait_with_output().unwrap();
-        assert!(out.status.success());
-        let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for report in clients {
         // 30 Hz of vision time; a loaded machine may lose a datagram or two on the way.
         assert!(
             report["vision_rate_hz"].as_f64().unwrap() >= 29.5,
@@ -118,7 +133,18 @@ fn a_minute_of_ssl_play() -> Result<(), String> {
         assert_eq!(report["bad_packets"], 0);
         assert_eq!(report["field"], "robocup97");
     }
-    Ok(())
+}
+
+#[test]
+fn ssl_clients_kick_in_our_ssl_simulator_on_the_ssl_field() {
+    let (served, clients) = ssl_play("ssl-b", 30);
+    for (i, report) in clients.iter().enumerate() {
+        assert_eq!(report["field"], "ssl-b", "{report}");
+        // Each team asked for kicks, and the simulator kicked the ball for some of them
+        // (a kick asked for fires only with the ball at the kicker).
+        assert!(report["kick_commands"].as_u64().unwrap() > 0, "{report}");
+        assert!(served["kicks"][i].as_u64().unwrap() > 0, "{served}");
+    }
 }
 
 #[test]

@@ -52,6 +52,10 @@ pub struct ServeReport {
     pub vision_packets: u64,
     /// Robot commands applied, blue and yellow.
     pub commands: [u64; 2],
+    /// Kicks that sent the ball (a command asking for a kick, with the ball at the
+    /// robot's kicker), blue and yellow. Chip kicks are kicked flat: our ball stays on the
+    /// ground.
+    pub kicks: [u64; 2],
     /// Datagrams on the control ports that were not RobotControl.
     pub bad_datagrams: u64,
     /// Teleports done through SimulatorCommand or grSim replacements.
@@ -250,6 +254,9 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
                     if sim.command(id, command).is_ok() {
                         report.commands[team.index()] += 1;
                     }
+                    if c.kickspeedx > 0.0 && sim.kick(id, c.kickspeedx as f64 * 1000.0) {
+                        report.kicks[team.index()] += 1;
+                    }
                 }
             }
             if let Some(replacement) = packet.replacement {
@@ -314,6 +321,10 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
                     match (heading, heading.and_then(|h| to_command(c, h))) {
                         (Some(_), Some(command)) if sim.command(id, command).is_ok() => {
                             report.commands[i] += 1;
+                            let kick = c.kick_speed.unwrap_or(0.0) as f64 * 1000.0;
+                            if kick > 0.0 && sim.kick(id, kick) {
+                                report.kicks[i] += 1;
+                            }
                         }
                         _ => errors.push(proto::SimulatorError {
                             code: Some("UNSUPPORTED".into()),
