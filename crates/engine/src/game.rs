@@ -118,8 +118,6 @@ pub struct Match {
     events: Vec<MatchEvent>,
     /// Commands a brain produced that the simulator refused (not finite).
     refused_commands: u64,
-    /// Kicks that sent the ball, per team (robots with a kicker only).
-    kicks: [u64; 2],
     /// Each team's tracker checked against the truth (`detections` perception).
     audits: [IdentityAudit; 2],
     /// The last frame's detections (`detections` perception).
@@ -235,7 +233,6 @@ impl Match {
             seen_resets: 0,
             events: Vec::new(),
             refused_commands: 0,
-            kicks: [0, 0],
             audits: Default::default(),
             last_detections: None,
             camera: None,
@@ -423,8 +420,8 @@ impl Match {
         self.strike_brains(state.t);
         let mut decided: Vec<(RobotId, RobotCommand)> = Vec::new();
         let mut team_events: Vec<(TeamColor, TeamEvent)> = Vec::new();
-        // Kicks asked for by brains in this process (robots with a kicker only); brains
-        // in agent processes send motion commands only.
+        // Kicks asked for by brains in this process (robots without a kicker never ask);
+        // brains in agent processes send motion commands only.
         let mut kicks: Vec<(RobotId, f64)> = Vec::new();
         match &mut self.agents {
             None => {
@@ -433,9 +430,7 @@ impl Match {
                     for (number, brain) in self.brains[color.index()].iter_mut().enumerate() {
                         let id = RobotId::new(color, number as u8);
                         decided.push((id, brain.decide(model)));
-                        if self.profile.robot.kick_speed.is_some() {
-                            kicks.extend(brain.kick(model).map(|speed| (id, speed)));
-                        }
+                        kicks.extend(brain.kick(model).map(|speed| (id, speed)));
                         team_events.extend(brain.take_events().into_iter().map(|e| (color, e)));
                     }
                 }
@@ -483,8 +478,8 @@ impl Match {
         self.models = Some(models);
         for (id, speed) in kicks {
             // A kick travels with its robot's command: none for a command the radio lost.
-            if decided.iter().any(|(robot, _)| *robot == id) && self.sim.kick(id, speed) {
-                self.kicks[id.team.index()] += 1;
+            if decided.iter().any(|(robot, _)| *robot == id) {
+                self.sim.kick(id, speed);
             }
         }
         for (id, command) in decided {
@@ -681,11 +676,6 @@ impl Match {
     /// How each team's tracker kept identities (blue, yellow); all zero in `truth`.
     pub fn audits(&self) -> &[IdentityAudit; 2] {
         &self.audits
-    }
-
-    /// Kicks that sent the ball, per team ([`TeamColor::index`]).
-    pub fn kicks(&self) -> [u64; 2] {
-        self.kicks
     }
 
     pub fn refused_commands(&self) -> u64 {

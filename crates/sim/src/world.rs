@@ -241,11 +241,15 @@ impl Simulator {
 
     /// Robot `id` kicks the ball at `speed` (mm/s, at most its kicker's fastest) along
     /// its heading, if it has a kicker and the ball is at its front, touching it or
-    /// within 10 mm. True when the ball was kicked.
+    /// within 10 mm. True when the ball was kicked; a speed that is not above zero (or
+    /// not a number) kicks nothing.
     pub fn kick(&mut self, id: RobotId, speed: f64) -> bool {
         let Some(fastest) = self.profile.robot.kick_speed else {
             return false;
         };
+        if speed.is_nan() || speed <= 0.0 {
+            return false;
+        }
         let Some(robot) = self.robots.iter().find(|r| r.id == id) else {
             return false;
         };

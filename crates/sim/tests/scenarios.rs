@@ -371,6 +371,11 @@ fn an_ssl_robot_kicks_the_ball_at_its_front_along_its_heading() {
         v.norm() <= p.robot.kick_speed.unwrap_or(0.0) + 1e-6,
         "{v:?}"
     );
+    // A speed of zero, below or not a number kicks nothing.
+    for speed in [0.0, -100.0, f64::NAN] {
+        let (fired, v) = kicked(facing * (reach + 2.0), speed);
+        assert!(!fired && v.norm() < 1.0, "{speed}: {v:?}");
+    }
     // Behind the robot, beside it, or out of reach: no kick.
     let side = Vec2::new(-facing.y, facing.x);
     for ball in [

@@ -254,7 +254,7 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
                     if sim.command(id, command).is_ok() {
                         report.commands[team.index()] += 1;
                     }
-                    if c.kickspeedx > 0.0 && sim.kick(id, c.kickspeedx as f64 * 1000.0) {
+                    if sim.kick(id, c.kickspeedx as f64 * 1000.0) {
                         report.kicks[team.index()] += 1;
                     }
                 }
@@ -322,7 +322,7 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
                         (Some(_), Some(command)) if sim.command(id, command).is_ok() => {
                             report.commands[i] += 1;
                             let kick = c.kick_speed.unwrap_or(0.0) as f64 * 1000.0;
-                            if kick > 0.0 && sim.kick(id, kick) {
+                            if sim.kick(id, kick) {
                                 report.kicks[i] += 1;
                             }
                         }
