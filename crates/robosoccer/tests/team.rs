@@ -235,3 +235,26 @@ fn a_tournament_reports_standings_and_its_shards_merge_into_the_whole() {
         "{text}"
     );
 }
+
+#[test]
+fn the_goal_side_chaser_plays_vss_and_the_team_beats_it_over_a_whole_match() {
+    // One 600 s match on the 3 v 3 field (seed fixed before looking): the goal-side
+    // chaser moves, touches the ball and scores, and the team wins.
+    let report = json(&[
+        "match", "--home", "cmunited", "--away", "goalside", "--field", "vss-3v3", "--seed", "21",
+        "--json",
+    ]);
+    let away = &report["stats"]["away"];
+    assert!(away["distance_m"].as_f64().unwrap() > 100.0, "{away}");
+    assert!(away["touches"].as_u64().unwrap() > 20, "{away}");
+    let score = (
+        report["score"]["home"].as_u64().unwrap(),
+        report["score"]["away"].as_u64().unwrap(),
+    );
+    assert!(score.0 > score.1, "{score:?}");
+    // It takes no options.
+    refused(
+        &["match", "--away", "goalside", "--away-without", "passing"],
+        &["goalside"],
+    );
+}

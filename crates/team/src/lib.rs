@@ -18,6 +18,8 @@
 //! - [`cmunited`]: the CMUnited-97 team, from the building blocks below.
 //! - [`chaser`]: every robot drives at the ball and pushes it towards the opponent goal,
 //!   the "chaos" baseline of the paper's section 4.2.
+//! - [`goalside`]: the goal-side chaser VSS teams write first (beyond the paper): a
+//!   harder baseline that steers without stopping and backs off when jammed.
 
 pub mod ablation;
 pub mod chaser;
@@ -25,6 +27,7 @@ pub mod cmunited;
 pub mod evaluation;
 pub mod formation;
 pub mod goalkeeper;
+pub mod goalside;
 pub mod idle;
 pub mod kicker;
 pub mod modes;
@@ -185,11 +188,11 @@ pub trait Team: Send + Sync {
 }
 
 /// The names `team_by_name` knows.
-pub const TEAM_NAMES: [&str; 3] = ["idle", "chaser", "cmunited"];
+pub const TEAM_NAMES: [&str; 4] = ["idle", "chaser", "goalside", "cmunited"];
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum UnknownTeam {
-    #[error("unknown team '{0}' (valid: idle, chaser, cmunited)")]
+    #[error("unknown team '{0}' (valid: idle, chaser, goalside, cmunited)")]
     Name(String),
     #[error(
         "team '{0}' has no ideas to switch off and no locker-room agreement (only cmunited has)"
@@ -201,9 +204,10 @@ pub enum UnknownTeam {
 pub fn team_by_name(name: &str, options: &TeamOptions) -> Result<Box<dyn Team>, UnknownTeam> {
     let plain = options.without.is_none() && options.agreement.is_none();
     match name {
-        "idle" | "chaser" if !plain => Err(UnknownTeam::NoOptions(name.to_string())),
+        "idle" | "chaser" | "goalside" if !plain => Err(UnknownTeam::NoOptions(name.to_string())),
         "idle" => Ok(Box::new(idle::Idle)),
         "chaser" => Ok(Box::new(chaser::Chaser)),
+        "goalside" => Ok(Box::new(goalside::Goalside)),
         "cmunited" => Ok(Box::new(cmunited::Cmunited::new(
             options
                 .agreement

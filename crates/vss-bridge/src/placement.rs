@@ -118,18 +118,44 @@ pub fn placement(restart: Restart, count: usize, attack_sign: f64, profile: &Pro
         poses.push(Pose::new(at.x, at.y, 0.0));
     }
     poses.truncate(count);
-    poses
-        .into_iter()
-        .map(|p| {
-            if attack_sign >= 0.0 {
-                p
-            } else {
-                // Mirrored through the centre spot along x: the heading turns by pi.
-                let heading = std::f64::consts::PI - p.heading;
-                Pose::new(-p.position.x, p.position.y, field::normalize_angle(heading))
-            }
-        })
-        .collect()
+    poses.into_iter().map(|p| towards(p, attack_sign)).collect()
+}
+
+/// A kick-off line-up from the team's own kick-off spots (attacking +x: where the team
+/// stands at kick-offs in our simulator, which covers the centre lane when receiving), if
+/// they keep the rules: `count` spots, all on the field in our half, and none in the
+/// centre circle but our kicker's at our own kick-off. `None` otherwise, and
+/// [`placement`] serves.
+pub fn kickoff_from_spots(
+    spots: &[Pose],
+    ours: bool,
+    count: usize,
+    attack_sign: f64,
+    profile: &Profile,
+) -> Option<Vec<Pose>> {
+    let f = profile.field;
+    let half_body = profile.frames.player.length() / 2.0;
+    let in_circle = spots
+        .iter()
+        .filter(|p| p.position.norm() < f.center_circle_radius + half_body)
+        .count();
+    let keeps_rules = spots.len() == count
+        && spots
+            .iter()
+            .all(|p| p.position.x < 0.0 && f.contains(p.position))
+        && in_circle <= usize::from(ours);
+    keeps_rules.then(|| spots.iter().map(|&p| towards(p, attack_sign)).collect())
+}
+
+/// A pose worked out attacking +x, for a team attacking the end `attack_sign`: mirrored
+/// through the centre spot along x (the heading turns by pi) for -x.
+fn towards(p: Pose, attack_sign: f64) -> Pose {
+    if attack_sign >= 0.0 {
+        p
+    } else {
+        let heading = std::f64::consts::PI - p.heading;
+        Pose::new(-p.position.x, p.position.y, field::normalize_angle(heading))
+    }
 }
 
 /// Our placement as VSSReferee wants it (metres; orientation in degrees).
@@ -182,6 +208,36 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn kick_offs_use_the_teams_own_spots_where_they_keep_the_rules() {
+        let p = profile();
+        let spots = [
+            Pose::new(-700.0, 0.0, 0.0),
+            Pose::new(-380.0, 0.0, 0.0),
+            Pose::new(-250.0, 0.0, 0.0),
+        ];
+        // Receiving, mirrored for a team attacking -x: the centre lane covered twice.
+        let poses = kickoff_from_spots(&spots, false, 3, -1.0, &p).unwrap();
+        assert_eq!(poses[1].position, Vec2::new(380.0, 0.0));
+        assert!(
+            poses[2].heading.cos() < -0.99,
+            "faces the ball at -x: {poses:?}"
+        );
+        // Our kicker alone may stand in the circle, and only at our kick-off.
+        let mut kicking = spots;
+        kicking[2] = Pose::new(-70.0, 0.0, 0.0);
+        assert!(kickoff_from_spots(&kicking, true, 3, 1.0, &p).is_some());
+        assert!(kickoff_from_spots(&kicking, false, 3, 1.0, &p).is_none());
+        kicking[1] = Pose::new(-100.0, 50.0, 0.0);
+        assert!(kickoff_from_spots(&kicking, true, 3, 1.0, &p).is_none());
+        // Over the half-way line, off the field or the wrong count: not used.
+        let over = [spots[0], spots[1], Pose::new(30.0, 300.0, 0.0)];
+        assert!(kickoff_from_spots(&over, false, 3, 1.0, &p).is_none());
+        let off = [spots[0], spots[1], Pose::new(-300.0, 900.0, 0.0)];
+        assert!(kickoff_from_spots(&off, false, 3, 1.0, &p).is_none());
+        assert!(kickoff_from_spots(&spots[..2], false, 3, 1.0, &p).is_none());
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //! two wheel speeds FIRASim takes (rad/s). Under VSSReferee it stops at STOP and HALT,
 //! plays at GAME_ON, and answers each restart with a placement of its robots.
 
-use crate::placement::{placement, placement_message, Restart};
+use crate::placement::{kickoff_from_spots, placement, placement_message, Restart};
 use field::{DetectionFrame, FieldProfile, Pose, RobotCommand, RobotId, TeamColor};
 use serde::Serialize;
 use std::net::SocketAddr;
@@ -198,8 +198,14 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
                 };
                 if let (Some(restart), Some(sign)) = (Restart::of(&command, our_color), attack_sign)
                 {
-                    let poses =
-                        placement(restart, squad.profile.robots_per_team, sign, &squad.profile);
+                    let count = squad.profile.robots_per_team;
+                    let own_line_up = (restart.foul == vss::Foul::Kickoff)
+                        .then(|| built.kickoff_positions(&squad.profile, restart.ours))
+                        .and_then(|spots| {
+                            kickoff_from_spots(&spots, restart.ours, count, sign, &squad.profile)
+                        });
+                    let poses = own_line_up
+                        .unwrap_or_else(|| placement(restart, count, sign, &squad.profile));
                     let message = placement_message(&poses, our_color);
                     let _ = sender.send_to(&message.encode_to_vec(), to);
                     report.placements_sent += 1;

@@ -108,3 +108,51 @@ fn lockstep_with_nobody_heard_never_waits() {
         served.steps_per_second
     );
 }
+
+#[test]
+fn at_the_opponents_kick_off_the_team_covers_the_centre_lane_in_its_placement() {
+    use vss::prost::Message;
+    let (referee, placements) = (free_addr(), free_addr());
+    let listener = UdpSocket::bind(placements).unwrap();
+    listener
+        .set_read_timeout(Some(Duration::from_secs(3)))
+        .unwrap();
+    let config = play::PlayConfig {
+        referee: Some((referee, placements)),
+        field: FieldProfile::Vss3v3,
+        timeout: Duration::from_millis(800),
+        ..client(TeamColor::Blue, "cmunited", free_addr(), free_addr())
+    };
+    let blue = std::thread::spawn(move || play::play(&config));
+    std::thread::sleep(Duration::from_millis(200));
+    let kickoff = vss::VssRefCommand {
+        foul: vss::Foul::Kickoff as i32,
+        teamcolor: vss::Color::Yellow as i32,
+        ..Default::default()
+    };
+    UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .send_to(&kickoff.encode_to_vec(), referee)
+        .unwrap();
+    let mut buf = [0u8; 2048];
+    let (len, _) = listener.recv_from(&mut buf).unwrap();
+    let placement = vss::VssRefPlacement::decode(&buf[..len]).unwrap();
+    let world = placement.world.unwrap();
+    assert_eq!(world.team_color(), vss::Color::Blue);
+    assert_eq!(world.robots.len(), 3);
+    let f = FieldProfile::Vss3v3.profile().field;
+    // Blue defends -x under VSSReferee: everyone in that half, out of the circle.
+    for r in &world.robots {
+        let at = field::Vec2::new(r.x * 1000.0, r.y * 1000.0);
+        assert!(at.x < 0.0 && at.norm() > f.center_circle_radius, "{r:?}");
+    }
+    // A field robot stands in the lane from the centre spot to our goal.
+    assert!(
+        world.robots[1..]
+            .iter()
+            .any(|r| r.y.abs() < 0.05 && r.x < -0.2 && r.x > -0.5),
+        "{world:?}"
+    );
+    let report = blue.join().unwrap().unwrap();
+    assert_eq!(report.placements_sent, 1);
+}
