@@ -66,22 +66,23 @@ impl Jam {
             }
             self.backing = None;
         }
-        let driven = matches!(wanted, RobotCommand::Velocity { v, .. } if v.abs() > 150.0);
-        match self.still {
-            Some((since, at)) if driven && (position - at).norm() <= STILL => {
+        let driven = match wanted {
+            RobotCommand::Velocity { v, omega } if v.abs() > 150.0 => Some((v, omega)),
+            _ => None,
+        };
+        match (driven, self.still) {
+            (Some((v, omega)), Some((since, at))) if (position - at).norm() <= STILL => {
                 if t - since > JAMMED_AFTER {
                     self.still = None;
-                    if let RobotCommand::Velocity { v, omega } = wanted {
-                        let back = RobotCommand::Velocity {
-                            v: -0.6 * v,
-                            omega: -0.6 * omega,
-                        };
-                        self.backing = Some((t + BACK_OFF, back));
-                        return back;
-                    }
+                    let back = RobotCommand::Velocity {
+                        v: -0.6 * v,
+                        omega: -0.6 * omega,
+                    };
+                    self.backing = Some((t + BACK_OFF, back));
+                    return back;
                 }
             }
-            _ => self.still = driven.then_some((t, position)),
+            _ => self.still = driven.map(|_| (t, position)),
         }
         wanted
     }
