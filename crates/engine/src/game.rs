@@ -7,12 +7,16 @@ use field::{
     CameraFrame, DetectionFrame, FieldProfile, Pose, Profile, RobotCommand, RobotId, TeamColor,
     WorldState,
 };
-use rand::SeedableRng;
+use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
-use sim::{perception, DetectionNoise, MatchEvent, MatchEventKind, Referee, SimConfig, Simulator};
+use sim::latency::InOrderLink;
+use sim::{
+    perception, DetectionNoise, Latency, MatchEvent, MatchEventKind, Referee, SimConfig, Simulator,
+};
 use std::time::{Duration, Instant};
-use team::{team_by_name, Brain, Team, TeamEvent, TeamOptions, Thought, UnknownTeam};
+use team::{team_by_name, Brain, Idea, Team, TeamEvent, TeamOptions, Thought, UnknownTeam};
+use tracking::dead_reckoning::{carry_on, sent_to, Motion, SentCommand};
 use tracking::{Association, IdentityAudit, Situation, Tracker, TrackerConfig, WorldModel};
 
 /// What the agents perceive the world through.
@@ -62,6 +66,9 @@ pub struct MatchConfig {
     pub agents: Agents,
     /// Faults injected into the home team's camera feed, radio and brains (`--faults`).
     pub faults: faults::FaultSpec,
+    /// The delays from a camera exposure to the world models and from the commands to
+    /// the wheels, for both teams (`--latency`); `truth` perception has none.
+    pub latency: Latency,
 }
 
 impl Default for MatchConfig {
@@ -80,6 +87,7 @@ impl Default for MatchConfig {
             teams: Default::default(),
             agents: Agents::InProcess,
             faults: faults::FaultSpec::default(),
+            latency: Latency::NONE,
         }
     }
 }
@@ -96,6 +104,8 @@ pub enum MatchError {
     Agents(String),
     #[error("--faults: {0}")]
     Faults(String),
+    #[error("--latency {0}: truth perception is the exact state now; latency needs a camera feed (--perception detections or camera)")]
+    TruthLatency(Latency),
 }
 
 impl From<AgentError> for MatchError {
@@ -141,6 +151,16 @@ pub struct Match {
     /// The faults struck on the home team (`--faults`), and how its tracker came back.
     injector: Option<faults::Injector>,
     recoveries: Vec<Recovery>,
+    /// Camera frames between exposure and tracker (`--latency`).
+    frames_in_flight: faults::DelayLine<DetectionFrame>,
+    /// Commands (with the kick they carry) between team and wheels, and each team's radio.
+    commands_in_flight: faults::DelayLine<(RobotId, RobotCommand, Option<f64>)>,
+    radios: [InOrderLink; 2],
+    /// Each team's commands sent lately, with when they act: its own robots are carried
+    /// on through them.
+    sent: [Vec<(RobotId, SentCommand)>; 2],
+    /// The latency's jitter, apart from every other random stream.
+    latency_rng: ChaCha8Rng,
 }
 
 /// How long after a camera fault ended the home team's tracker had found the ball and
@@ -160,6 +180,66 @@ pub struct Recovery {
     pub identified_after_s: Option<f64>,
 }
 
+/// Frame and step times are sums of steps: what is due within this of now has arrived.
+const ARRIVAL_SLACK_S: f64 = 1e-9;
+
+/// What a team's own decisions add to its perception: the commands it sent lately
+/// (oldest first) and the drive they act through.
+struct OwnCommands<'a> {
+    sent: &'a [(RobotId, SentCommand)],
+    robot: &'a field::RobotModel,
+}
+
+/// One team's world model from the frames that reached its tracker now (oldest first):
+/// predicted on to `acts_at`, when its commands will act, by a team that predicts (the
+/// EKF's propagate step for the ball, paper Section 3.3, and its own robots carried on
+/// through the commands it sent since the frame's exposure); as of its newest frame by
+/// one without prediction. Without latency the model is the newest frame's.
+fn perceive(
+    tracker: &mut Tracker,
+    frames: &[DetectionFrame],
+    acts_at: f64,
+    predicts: bool,
+    attack_sign: f64,
+    own: OwnCommands<'_>,
+) -> WorldModel {
+    let mut newest = None;
+    for frame in frames {
+        newest = Some(tracker.update(frame, attack_sign));
+    }
+    let ahead = acts_at > tracker.time();
+    match newest {
+        Some(model) if !(predicts && ahead) => model,
+        _ if predicts && ahead => {
+            let mut model = tracker.predicted(acts_at, attack_sign);
+            let seen = tracker.current(attack_sign);
+            for (estimate, was) in model.ours.iter_mut().zip(&seen.ours) {
+                let Some(heading) = was.heading.filter(|_| was.id == estimate.id) else {
+                    continue;
+                };
+                let sent = sent_to(own.sent, estimate.id);
+                if sent.is_empty() {
+                    continue;
+                }
+                let motion = Motion {
+                    pose: Pose {
+                        position: was.position,
+                        heading,
+                    },
+                    velocity: was.velocity,
+                    angular_velocity: tracker.turn_rate(was.id),
+                };
+                let ahead = carry_on(motion, tracker.time(), acts_at, &sent, own.robot);
+                estimate.position = ahead.pose.position;
+                estimate.heading = Some(ahead.pose.heading);
+                estimate.velocity = ahead.velocity;
+            }
+            model
+        }
+        _ => tracker.current(attack_sign),
+    }
+}
+
 /// A track this close to the truth has found its object again.
 pub const RECOVERED_MM: f64 = 100.0;
 /// How long a recovery is waited for.
@@ -174,6 +254,9 @@ impl Match {
         }
         if config.perception == Perception::Camera && config.field.profile().camera.is_none() {
             return Err(MatchError::CameraField(config.field));
+        }
+        if config.perception == Perception::Truth && !config.latency.is_none() {
+            return Err(MatchError::TruthLatency(config.latency));
         }
         if config.perception == Perception::Truth && config.faults.strikes_vision() {
             return Err(MatchError::Faults(
@@ -220,6 +303,7 @@ impl Match {
             ..TrackerConfig::for_profile(&profile)
         };
         let trackers = TeamColor::BOTH.map(|c| Tracker::new(c, &profile, tracker_config));
+        let latency_seed = config.seed ^ 0x1a7e_0c10_0b5e;
         let mut game = Match {
             judged: sim.state(),
             config,
@@ -244,6 +328,11 @@ impl Match {
             driven: None,
             injector: None,
             recoveries: Vec::new(),
+            frames_in_flight: faults::DelayLine::new(),
+            commands_in_flight: faults::DelayLine::new(),
+            radios: Default::default(),
+            sent: Default::default(),
+            latency_rng: ChaCha8Rng::seed_from_u64(latency_seed),
         };
         if !game.config.faults.is_empty() {
             let spec = game.config.faults.clone();
@@ -353,6 +442,8 @@ impl Match {
             if let Some(injector) = &mut self.injector {
                 injector.restart();
             }
+            // Frames exposed before the restart show robots where they no longer are.
+            self.frames_in_flight = faults::DelayLine::new();
         }
         let models: [WorldModel; 2] = match self.config.perception {
             Perception::Truth => TeamColor::BOTH.map(|c| {
@@ -384,23 +475,32 @@ impl Match {
                     .without_ids(),
                 };
                 let signs = TeamColor::BOTH.map(|c| self.referee.attack_sign(c));
-                let [blue, yellow] = &mut self.trackers;
-                let home = match &mut self.injector {
-                    None => blue.update(&frame, signs[0]),
-                    // The home team's feed goes through the faults: a frame lost or still
-                    // on its way leaves the team deciding on its tracker's prediction.
-                    // A late frame is taken, and the model predicted on to now: a team
-                    // knows when its frames were captured.
-                    Some(injector) => match injector.perceive(frame.clone()) {
-                        Some(arrived) if arrived.t >= frame.t => blue.update(&arrived, signs[0]),
-                        Some(arrived) => {
-                            blue.update(&arrived, signs[0]);
-                            blue.predicted(frame.t, signs[0])
-                        }
-                        None => blue.predicted(frame.t, signs[0]),
-                    },
+                let arrived = self.frames_arrived(&frame);
+                // The home team's feed goes through the faults: a frame lost or still on
+                // its way leaves the team deciding on its tracker's prediction.
+                let home_frames: Vec<DetectionFrame> = match &mut self.injector {
+                    None => arrived.clone(),
+                    Some(injector) => arrived
+                        .iter()
+                        .filter_map(|f| injector.perceive(f.clone()))
+                        .collect(),
                 };
-                let models = [home, yellow.update(&frame, signs[1])];
+                // Each team decides for the moment its commands will reach the wheels.
+                let acts_at = state.t
+                    + self.decision_wait()
+                    + self.config.latency.command
+                    + self.config.latency.jitter / 2.0;
+                let predicts = TeamColor::BOTH
+                    .map(|c| self.config.teams[c.index()].without.uses(Idea::Prediction));
+                let [blue, yellow] = &mut self.trackers;
+                let own = |i: usize| OwnCommands {
+                    sent: &self.sent[i],
+                    robot: &self.profile.robot,
+                };
+                let models = [
+                    perceive(blue, &home_frames, acts_at, predicts[0], signs[0], own(0)),
+                    perceive(yellow, &arrived, acts_at, predicts[1], signs[1], own(1)),
+                ];
                 for (audit, model) in self.audits.iter_mut().zip(&models) {
                     audit.observe(model, &state);
                 }
@@ -476,22 +576,91 @@ impl Match {
         }
         self.watch_recovery(&models[0], &state);
         self.models = Some(models);
-        for (id, speed) in kicks {
-            // A kick travels with its robot's command: none for a command the radio lost.
-            if decided.iter().any(|(robot, _)| *robot == id) {
-                self.sim.kick(id, speed);
+        self.send_commands(state.t, decided, &kicks);
+        for _ in 0..self.sim.steps_per_frame() {
+            self.deliver_commands();
+            self.sim.step();
+        }
+        self.judged = self.sim.state();
+        let events = self.referee.update(&mut self.sim);
+        self.events.extend(events);
+    }
+
+    /// The frames whose detections reach the trackers now: this frame at once without
+    /// latency; otherwise those exposed long enough ago, oldest first.
+    fn frames_arrived(&mut self, frame: &DetectionFrame) -> Vec<DetectionFrame> {
+        let (frames, _) = self
+            .config
+            .latency
+            .split_vision(self.profile.frame_period());
+        if frames == 0 {
+            return vec![frame.clone()];
+        }
+        let due = frame.t + frames as f64 * self.profile.frame_period();
+        self.frames_in_flight.push(due, frame.clone());
+        // Frame times are sums of physics steps: a frame due exactly now has arrived.
+        self.frames_in_flight.arrived(frame.t + ARRIVAL_SLACK_S)
+    }
+
+    /// Puts this frame's commands on each team's radio; a kick travels with its robot's
+    /// command (none for a command the radio lost).
+    fn send_commands(
+        &mut self,
+        now: f64,
+        decided: Vec<(RobotId, RobotCommand)>,
+        kicks: &[(RobotId, f64)],
+    ) {
+        let latency = self.config.latency;
+        let delay = self.decision_wait() + latency.command;
+        let mut due = [now; 2];
+        if delay != 0.0 || latency.jitter != 0.0 {
+            for color in TeamColor::BOTH {
+                let draw = self.latency_rng.random::<f64>();
+                due[color.index()] =
+                    self.radios[color.index()].due(now, delay, latency.jitter, draw);
             }
         }
+        let latency_free = latency.is_none();
+        // What a team must remember to carry its robots on from its newest frame: the
+        // commands that may still act after that frame's exposure.
+        let memory = latency.vision + latency.command + latency.jitter + 0.2;
+        for sent in &mut self.sent {
+            sent.retain(|(_, s)| s.acts_at >= now - memory);
+        }
         for (id, command) in decided {
+            let kick = kicks
+                .iter()
+                .find(|(robot, _)| *robot == id)
+                .map(|(_, s)| *s);
+            let acts_at = due[id.team.index()];
+            self.commands_in_flight.push(acts_at, (id, command, kick));
+            if !latency_free {
+                self.sent[id.team.index()].push((id, SentCommand { acts_at, command }));
+            }
+        }
+    }
+
+    /// The part of the vision delay short of a whole frame: the teams decide this much
+    /// after the frame tick, so their commands leave that much later.
+    fn decision_wait(&self) -> f64 {
+        self.config
+            .latency
+            .split_vision(self.profile.frame_period())
+            .1
+    }
+
+    /// Hands the robots the commands (and kicks) that have reached them by now.
+    fn deliver_commands(&mut self) {
+        let now = self.sim.time() + ARRIVAL_SLACK_S;
+        for (id, command, kick) in self.commands_in_flight.arrived(now) {
+            if let Some(speed) = kick {
+                self.sim.kick(id, speed);
+            }
             if self.sim.command(id, command).is_err() {
                 self.refused_commands += 1;
                 let _ = self.sim.command(id, RobotCommand::STOP);
             }
         }
-        self.sim.step_frame();
-        self.judged = self.sim.state();
-        let events = self.referee.update(&mut self.sim);
-        self.events.extend(events);
     }
 
     /// Camera frames played so far.

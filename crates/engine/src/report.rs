@@ -35,6 +35,9 @@ pub struct MatchReport {
     pub seed: u64,
     pub field: String,
     pub perception: String,
+    /// The loop's latency (`--latency`), when there was one.
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub latency: String,
     pub duration_s: f64,
     pub score: Score,
     /// Events in time order; in JSON a `team` is `"home"` or `"away"`.
@@ -102,6 +105,7 @@ impl MatchReport {
             seed: game.config().seed,
             field: game.config().field.name().to_string(),
             perception: game.config().perception.name().to_string(),
+            latency: crate::tournament::latency_spec(game.config().latency),
             duration_s: game.duration(),
             score: Score {
                 home: referee.score(TeamColor::Blue),
@@ -141,13 +145,18 @@ impl MatchReport {
         let mut out = String::new();
         let _ = writeln!(
             out,
-            "{} {} - {} {}    ({}, {}, seed {}, {:.0} s)",
+            "{} {} - {} {}    ({}, {}{}, seed {}, {:.0} s)",
             self.home,
             self.score.home,
             self.score.away,
             self.away,
             self.field,
             self.perception,
+            if self.latency.is_empty() {
+                String::new()
+            } else {
+                format!(", latency {}", self.latency)
+            },
             self.seed,
             self.duration_s
         );

@@ -231,7 +231,19 @@ pub struct TournamentReport {
     /// The faults struck on the home team in every game (`--faults`), if any.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub faults: String,
+    /// The latency of every game (`--latency`), if any.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub latency: String,
     pub results: Vec<Standing>,
+}
+
+/// A latency as reports write it: empty for none.
+pub(crate) fn latency_spec(latency: sim::Latency) -> String {
+    if latency.is_none() {
+        String::new()
+    } else {
+        latency.to_string()
+    }
 }
 
 /// Plays the tournament, calling `progress` after every game (from any thread).
@@ -296,6 +308,7 @@ pub fn play(
             tournament.shard.index, tournament.shard.count
         )],
         faults: base.faults.to_spec(),
+        latency: latency_spec(base.latency),
         results: standings,
     })
 }
@@ -304,7 +317,7 @@ pub fn play(
 pub enum MergeError {
     #[error("nothing to merge")]
     Empty,
-    #[error("{0}: not the same tournament as the first file (home, ablations, field, perception, duration, seed, games, faults and opponents must agree)")]
+    #[error("{0}: not the same tournament as the first file (home, ablations, field, perception, duration, seed, games, faults, latency and opponents must agree)")]
     Different(String),
     #[error("{0}: shard {1} is already in another file")]
     Duplicate(String, String),
@@ -324,6 +337,7 @@ pub fn merge(reports: &[(String, TournamentReport)]) -> Result<TournamentReport,
             && report.seed == first.seed
             && report.games_per_opponent == first.games_per_opponent
             && report.faults == first.faults
+            && report.latency == first.latency
             && report.results.len() == first.results.len()
             && report
                 .results
@@ -380,6 +394,9 @@ impl TournamentReport {
         );
         if !self.faults.is_empty() {
             let _ = writeln!(out, "faults on {}: {}", self.home, self.faults);
+        }
+        if !self.latency.is_empty() {
+            let _ = writeln!(out, "latency: {}", self.latency);
         }
         let _ = writeln!(
             out,

@@ -112,22 +112,19 @@ impl Match {
 #[pymethods]
 impl Match {
     #[new]
-    #[pyo3(signature = (home="chaser", away="chaser", seed=1, field="robocup97", perception="detections", latency=0.0, duration=None))]
+    #[pyo3(signature = (home="chaser", away="chaser", seed=1, field="robocup97", perception="detections", latency="0", duration=None))]
     fn new(
         home: &str,
         away: &str,
         seed: u64,
         field: &str,
         perception: &str,
-        latency: f64,
+        latency: &str,
         duration: Option<f64>,
     ) -> PyResult<Match> {
-        if latency != 0.0 {
-            return Err(value_error(format!(
-                "latency {latency} s: this engine has no perception-to-action latency yet; only 0 is accepted"
-            )));
-        }
+        let latency = sim::Latency::parse(latency).map_err(value_error)?;
         let config = MatchConfig {
+            latency,
             home: home.to_string(),
             away: away.to_string(),
             seed,

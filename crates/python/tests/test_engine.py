@@ -51,7 +51,23 @@ def test_bad_arguments_raise_value_errors():
     with pytest.raises(ValueError, match="field profile"):
         robosoccer.Match(field="moon")
     with pytest.raises(ValueError, match="latency"):
-        robosoccer.Match(latency=0.1)
+        robosoccer.Match(latency=-0.1)
+    with pytest.raises(ValueError, match="latency"):
+        robosoccer.Match(latency="radio=5")
+    with pytest.raises(ValueError, match="truth"):
+        robosoccer.Match(latency="paper", perception="truth")
+
+
+def test_latency_changes_the_match_and_a_number_is_its_vision_delay():
+    def robots_after_one_second(latency):
+        game = robosoccer.Match(home="cmunited", seed=3, latency=latency, duration=2.0)
+        game.step(30)
+        assert game.time == pytest.approx(1.0)
+        return game.state()[1]
+
+    late = robots_after_one_second(0.1)
+    assert np.array_equal(late, robots_after_one_second("vision=100ms"))
+    assert not np.array_equal(late, robots_after_one_second(0.0))
 
 
 def test_tournament_shards_merge_to_the_whole():

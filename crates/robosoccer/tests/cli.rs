@@ -153,6 +153,41 @@ fn bad_input_is_refused_with_one_clear_line() {
 }
 
 #[test]
+fn latency_is_named_in_the_report_and_a_bad_spec_is_refused() {
+    let args = ["--seed", "2", "--duration", "20"];
+    let late = json_match(&[&args[..], &["--latency", "paper"]].concat());
+    assert_eq!(late["latency"], "vision=66.667ms,command=17ms,jitter=8ms");
+    let instant = json_match(&args);
+    assert!(instant.get("latency").is_none(), "no latency, no key");
+    assert_ne!(late["events"], instant["events"]);
+    assert_refused(&["match", "--latency", "soon"], &["soon", "--latency"]);
+    assert_refused(
+        &["match", "--latency", "radio=5"],
+        &["radio", "vision, command, jitter"],
+    );
+    assert_refused(
+        &["match", "--perception", "truth", "--latency", "35"],
+        &["truth", "latency"],
+    );
+    let out = robosoccer(&[
+        "scenario",
+        "collect",
+        "--trials",
+        "4",
+        "--latency",
+        "paper",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    assert_eq!(report["trials"], 4);
+}
+
+#[test]
 fn the_first_cmunited_team_beats_idle_without_conceding() {
     let report = json_match(&["--home", "cmunited", "--away", "idle", "--seed", "1"]);
     let (home, away) = (

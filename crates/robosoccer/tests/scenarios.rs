@@ -1,11 +1,12 @@
 //! Skill scenarios over many seeded random trials (paper section 4.1).
 
+use sim::Latency;
 use skills::ControlGains;
 use tools::scenario;
 
 #[test]
 fn go_to_point_reaches_random_targets_and_drives_backwards_to_those_behind() {
-    let r = scenario::goto(500, 1, &ControlGains::default());
+    let r = scenario::goto(500, 1, &ControlGains::default(), Latency::NONE);
     eprintln!("{}", serde_json::to_string(&r).unwrap());
     assert!(r.success_rate >= 0.99, "{}", r.success_rate);
     let behind = r.figures["targets_behind"].as_u64().unwrap();
@@ -19,35 +20,35 @@ fn go_to_point_reaches_random_targets_and_drives_backwards_to_those_behind() {
 
 #[test]
 fn obstacle_avoidance_reaches_the_target_past_static_robots_without_touching_them() {
-    let r = scenario::avoid(300, 1, false, &ControlGains::default());
+    let r = scenario::avoid(300, 1, false, &ControlGains::default(), Latency::NONE);
     eprintln!("{}", serde_json::to_string(&r).unwrap());
     assert!(r.success_rate >= 0.95, "{}", r.success_rate);
     // With wandering robots the contact rate is reported, and stays low.
-    let moving = scenario::avoid(200, 2, true, &ControlGains::default());
+    let moving = scenario::avoid(200, 2, true, &ControlGains::default(), Latency::NONE);
     eprintln!("{}", serde_json::to_string(&moving).unwrap());
     assert!(moving.figures["contact_rate"].as_f64().unwrap() < 0.3);
 }
 
 #[test]
 fn a_robot_pinned_by_its_own_command_frees_itself_within_two_seconds() {
-    let r = scenario::unstick(300, 1, &ControlGains::default());
+    let r = scenario::unstick(300, 1, &ControlGains::default(), Latency::NONE);
     eprintln!("{}", serde_json::to_string(&r).unwrap());
     assert!(r.success_rate >= 0.95, "{}", r.success_rate);
 }
 
 #[test]
 fn ball_collection_drives_still_and_slowly_moving_balls_into_the_empty_goal() {
-    let still = scenario::collect(300, 1, false, &ControlGains::default());
+    let still = scenario::collect(300, 1, false, &ControlGains::default(), Latency::NONE);
     eprintln!("{}", serde_json::to_string(&still).unwrap());
     assert!(still.success_rate >= 0.95, "{}", still.success_rate);
-    let moving = scenario::collect(300, 2, true, &ControlGains::default());
+    let moving = scenario::collect(300, 2, true, &ControlGains::default(), Latency::NONE);
     eprintln!("{}", serde_json::to_string(&moving).unwrap());
     assert!(moving.success_rate >= 0.85, "{}", moving.success_rate);
 }
 
 #[test]
 fn a_ball_rolled_across_the_robots_line_is_intercepted_into_the_goal() {
-    let r = scenario::intercept(300, 1, &ControlGains::default());
+    let r = scenario::intercept(300, 1, &ControlGains::default(), Latency::NONE);
     eprintln!("{}", serde_json::to_string(&r).unwrap());
     assert!(r.success_rate >= 0.8, "{}", r.success_rate);
 }

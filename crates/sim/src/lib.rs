@@ -12,12 +12,15 @@
 //! - [`camera`]: the overhead camera's renderer, frames as a real camera would give them.
 //! - [`referee`]: halves, goals, kick-offs, stuck and out-of-play balls, touches and passes.
 //! - [`scenes`]: random placements of robots and ball, for test frames.
+//! - [`latency`]: the delays from a camera exposure to the world model and from a
+//!   command to the wheels (`--latency`).
 //! - [`perception`]: what a noisy vision system would report of a snapshot (the
 //!   `detections` perception mode).
 
 mod arena;
 mod ball;
 pub mod camera;
+pub mod latency;
 pub mod perception;
 pub mod referee;
 mod robot;
@@ -25,6 +28,7 @@ pub mod scenes;
 mod world;
 
 pub use camera::{CameraNoise, Renderer};
+pub use latency::Latency;
 pub use perception::DetectionNoise;
 pub use referee::{MatchEvent, MatchEventKind, Referee, TeamStats};
 pub use world::{SimConfig, SimError, Simulator, Touch};

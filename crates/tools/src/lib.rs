@@ -5,7 +5,7 @@
 //!
 //! - [`scenario`]: the single-agent skills of Section 4.1 (go to a point, obstacle
 //!   avoidance, unsticking, ball collection, interception) over many seeded trials
-//!   (`robosoccer scenario`).
+//!   (`robosoccer scenario`), through the loop's latency if asked (`senses`).
 //! - [`figures`]: those skills drawn as the paper's Figures 3 to 5 (`robosoccer plot`).
 //! - [`images`]: camera frames as image files, for the colour vision of Section 3.1:
 //!   rendering test frames with their truth, detecting objects in images, overlays and
@@ -17,3 +17,4 @@ pub mod bench;
 pub mod figures;
 pub mod images;
 pub mod scenario;
+mod senses;

@@ -1,11 +1,13 @@
 //! Skill scenarios (paper section 4.1): a robot, a situation, an expected outcome, over
 //! many seeded random trials in the simulator, so that a change of gains can be checked
-//! in one command (`robosoccer scenario`).
+//! in one command (`robosoccer scenario`). With a [`Latency`] the skill decides on a
+//! state seen that long ago, carried on to when its command acts (`crate::senses`).
 
+use crate::senses::Senses;
 use field::{FieldProfile, Pose, RobotFrame, RobotId, TeamColor, Vec2};
 use rand::{RngExt, SeedableRng};
 use serde::Serialize;
-use sim::{SimConfig, Simulator};
+use sim::{Latency, SimConfig, Simulator};
 use skills::{go_to_point, within_limits, ControlGains};
 
 /// The outcome of a scenario's trials.
@@ -60,16 +62,42 @@ pub fn trace(kind: Traced, seed: u64) -> Trace {
     let mut trace = Trace::default();
     match kind {
         Traced::Control => {
-            goto_run(1, seed, &ControlGains::default(), Some(&mut trace));
+            goto_run(
+                1,
+                seed,
+                &ControlGains::default(),
+                Latency::NONE,
+                Some(&mut trace),
+            );
         }
         Traced::Collect => {
-            collect_run(1, seed, false, &ControlGains::default(), Some(&mut trace));
+            collect_run(
+                1,
+                seed,
+                false,
+                &ControlGains::default(),
+                Latency::NONE,
+                Some(&mut trace),
+            );
         }
         Traced::Intercept => {
-            intercept_run(1, seed, &ControlGains::default(), Some(&mut trace));
+            intercept_run(
+                1,
+                seed,
+                &ControlGains::default(),
+                Latency::NONE,
+                Some(&mut trace),
+            );
         }
         Traced::Avoid => {
-            avoid_run(1, seed, false, &ControlGains::default(), Some(&mut trace));
+            avoid_run(
+                1,
+                seed,
+                false,
+                &ControlGains::default(),
+                Latency::NONE,
+                Some(&mut trace),
+            );
         }
     }
     trace
@@ -78,14 +106,15 @@ pub fn trace(kind: Traced, seed: u64) -> Trace {
 /// Go-to-point: from a random pose to a random target 200-1200 mm away (a third of them
 /// behind the robot), within 20 mm in 10 s. A target behind must be reached driving
 /// backwards (heading independence), not by turning round first.
-pub fn goto(trials: usize, seed: u64, gains: &ControlGains) -> ScenarioReport {
-    goto_run(trials, seed, gains, None)
+pub fn goto(trials: usize, seed: u64, gains: &ControlGains, latency: Latency) -> ScenarioReport {
+    goto_run(trials, seed, gains, latency, None)
 }
 
 fn goto_run(
     trials: usize,
     seed: u64,
     gains: &ControlGains,
+    latency: Latency,
     mut trace: Option<&mut Trace>,
 ) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
@@ -133,6 +162,7 @@ fn goto_run(
         );
         let _ = sim.place_robot(me, Pose::new(start.x, start.y, heading));
         let heading0 = field::normalize_angle(heading);
+        let mut senses = Senses::new(latency, &profile, seed.wrapping_add(trial as u64));
         let (mut reached, mut backwards_frames, mut frames, mut turned) = (None, 0, 0, 0.0f64);
         let frames_max = (10.0 * profile.camera_rate) as usize;
         for k in 0..frames_max {
@@ -152,11 +182,12 @@ fn goto_run(
             frames += 1;
             backwards_frames += usize::from(forward < -1.0);
             turned = turned.max(field::normalize_angle(robot.pose.heading - heading0).abs());
-            let command = go_to_point(&robot.pose, target, gains)
+            let seen = senses.see(&sim).robots[0];
+            let command = go_to_point(&seen.pose, target, gains)
                 .map(|c| within_limits(c, &profile.robot))
                 .unwrap_or(field::RobotCommand::STOP);
-            let _ = sim.command(me, command);
-            sim.step_frame();
+            senses.command(&mut sim, me, command);
+            senses.step_frame(&mut sim);
         }
         if let Some(t) = reached {
             successes += 1;
@@ -227,8 +258,14 @@ fn report(
 /// Obstacle avoidance: 1 to 4 robots stand (or, with `moving`, wander) between a random
 /// start and a target 900-1500 mm away; the robot must reach the target (within 20 mm,
 /// in 10 s) touching none of them.
-pub fn avoid(trials: usize, seed: u64, moving: bool, gains: &ControlGains) -> ScenarioReport {
-    avoid_run(trials, seed, moving, gains, None)
+pub fn avoid(
+    trials: usize,
+    seed: u64,
+    moving: bool,
+    gains: &ControlGains,
+    latency: Latency,
+) -> ScenarioReport {
+    avoid_run(trials, seed, moving, gains, latency, None)
 }
 
 fn avoid_run(
@@ -236,6 +273,7 @@ fn avoid_run(
     seed: u64,
     moving: bool,
     gains: &ControlGains,
+    latency: Latency,
     mut trace: Option<&mut Trace>,
 ) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
@@ -290,18 +328,20 @@ fn avoid_run(
         }
         let (mut reached, mut touched) = (None, false);
         let mut avoider = skills::Avoider::default();
+        let mut senses = Senses::new(latency, &profile, seed.wrapping_add(trial as u64));
         for frame in 0..(10.0 * profile.camera_rate) as usize {
             let state = sim.state();
             if let Some(t) = trace.as_deref_mut() {
                 t.record(&state);
                 t.target = Some(target);
             }
-            let robot = state.robots[0];
-            if (robot.pose.position - target).norm() <= 20.0 {
+            if (state.robots[0].pose.position - target).norm() <= 20.0 {
                 reached = Some(frame as f64 / profile.camera_rate);
                 break;
             }
-            let obstacles: Vec<skills::Obstacle> = state.robots[1..]
+            let seen = senses.see(&sim);
+            let robot = seen.robots[0];
+            let obstacles: Vec<skills::Obstacle> = seen.robots[1..]
                 .iter()
                 .map(|r| skills::Obstacle {
                     position: r.pose.position,
@@ -322,7 +362,7 @@ fn avoid_run(
             let command = go_to_point(&robot.pose, aim, &gains)
                 .map(|c| within_limits(c, &profile.robot))
                 .unwrap_or(field::RobotCommand::STOP);
-            let _ = sim.command(me, command);
+            senses.command(&mut sim, me, command);
             if moving {
                 for (k, h) in headings.iter().enumerate() {
                     // Slow, seeded wandering: forward and turning a little.
@@ -333,7 +373,7 @@ fn avoid_run(
                     );
                 }
             }
-            sim.step_frame();
+            senses.step_frame(&mut sim);
             touched |= sim.robot_contacts(me) > 0;
         }
         contact_trials += usize::from(touched);
@@ -361,7 +401,7 @@ fn avoid_run(
 /// Unsticking: a robot driven by its own command into a wall (half the trials) or into
 /// another robot (the other half) must free itself, backing 50 mm or more away from what
 /// it pushed against, within 2 s.
-pub fn unstick(trials: usize, seed: u64, gains: &ControlGains) -> ScenarioReport {
+pub fn unstick(trials: usize, seed: u64, gains: &ControlGains, latency: Latency) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
     let f = profile.field;
     let gains = *gains;
@@ -410,16 +450,17 @@ pub fn unstick(trials: usize, seed: u64, gains: &ControlGains) -> ScenarioReport
         let gap = |p: Vec2| obstacle.y - p.y;
         let start_gap = gap(start);
         let mut unsticker = skills::Unsticker::default();
+        let mut senses = Senses::new(latency, &profile, seed.wrapping_add(trial as u64));
         let mut freed = None;
         for frame in 0..(2.0 * profile.camera_rate) as usize {
             let t = frame as f64 / profile.camera_rate;
-            let state = sim.state();
-            let robot = state.robots[0];
-            if gap(robot.pose.position) >= start_gap + 50.0 {
+            if gap(sim.state().robots[0].pose.position) >= start_gap + 50.0 {
                 freed = Some(t);
                 break;
             }
-            let obstacles: Vec<skills::Obstacle> = state.robots[1..]
+            let seen = senses.see(&sim);
+            let robot = seen.robots[0];
+            let obstacles: Vec<skills::Obstacle> = seen.robots[1..]
                 .iter()
                 .map(|r| skills::Obstacle {
                     position: r.pose.position,
@@ -450,8 +491,8 @@ pub fn unstick(trials: usize, seed: u64, gains: &ControlGains) -> ScenarioReport
                 }
                 None => wanted,
             };
-            let _ = sim.command(me, within_limits(command, &profile.robot));
-            sim.step_frame();
+            senses.command(&mut sim, me, within_limits(command, &profile.robot));
+            senses.step_frame(&mut sim);
         }
         if let Some(t) = freed {
             successes += 1;
@@ -563,6 +604,7 @@ fn play_for_goal(
     sim: &mut Simulator,
     seconds: f64,
     gains: &ControlGains,
+    senses: &mut Senses,
     mut trace: Option<&mut Trace>,
     mut decide: impl FnMut(&field::WorldState, Vec2) -> skills::BallAction,
 ) -> Option<f64> {
@@ -572,21 +614,20 @@ fn play_for_goal(
     for frame in 0..(seconds * profile.camera_rate) as usize {
         let t = frame as f64 / profile.camera_rate;
         let state = sim.state();
-        let target = shot_target(&state, &profile);
         if let Some(trace) = trace.as_deref_mut() {
             trace.record(&state);
-            trace.target = Some(target);
+            trace.target = Some(shot_target(&state, &profile));
         }
         if in_goal(&state, &profile) {
             return Some(t);
         }
-        let robot = state.robots[0];
-        let command = act(&robot.pose, decide(&state, target), gains, &profile.robot);
-        let _ = sim.command(
-            me,
-            unstuck(command, &mut unsticker, t, &robot, &profile, gains),
-        );
-        sim.step_frame();
+        let seen = senses.see(sim);
+        let target = shot_target(&seen, &profile);
+        let robot = seen.robots[0];
+        let command = act(&robot.pose, decide(&seen, target), gains, &profile.robot);
+        let command = unstuck(command, &mut unsticker, t, &robot, &profile, gains);
+        senses.command(sim, me, command);
+        senses.step_frame(sim);
     }
     None
 }
@@ -600,8 +641,14 @@ fn in_goal(state: &field::WorldState, profile: &field::Profile) -> bool {
 /// Ball collection: a ball (still, or with `moving` rolling slowly at 150-300 mm/s)
 /// somewhere in the attacking half, the robot elsewhere in it; the ball must go into the
 /// empty goal at +x within 15 s.
-pub fn collect(trials: usize, seed: u64, moving: bool, gains: &ControlGains) -> ScenarioReport {
-    collect_run(trials, seed, moving, gains, None)
+pub fn collect(
+    trials: usize,
+    seed: u64,
+    moving: bool,
+    gains: &ControlGains,
+    latency: Latency,
+) -> ScenarioReport {
+    collect_run(trials, seed, moving, gains, latency, None)
 }
 
 fn collect_run(
@@ -609,6 +656,7 @@ fn collect_run(
     seed: u64,
     moving: bool,
     gains: &ControlGains,
+    latency: Latency,
     mut trace: Option<&mut Trace>,
 ) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
@@ -651,10 +699,12 @@ fn collect_run(
                 (rng.random::<f64>() - 0.5) * std::f64::consts::TAU,
             ),
         );
+        let mut senses = Senses::new(latency, &profile, seed.wrapping_add(trial as u64));
         let scored = play_for_goal(
             &mut sim,
             15.0,
             &gains,
+            &mut senses,
             trace.as_deref_mut(),
             |state, target| {
                 let pose = state.robots[0].pose;
@@ -687,14 +737,20 @@ fn collect_run(
 /// Ball interception: the robot stands before the +x goal, the ball is rolled at 500-900
 /// mm/s across the robot's line to the goal; it must be met and redirected into the
 /// goal within 6 s.
-pub fn intercept(trials: usize, seed: u64, gains: &ControlGains) -> ScenarioReport {
-    intercept_run(trials, seed, gains, None)
+pub fn intercept(
+    trials: usize,
+    seed: u64,
+    gains: &ControlGains,
+    latency: Latency,
+) -> ScenarioReport {
+    intercept_run(trials, seed, gains, latency, None)
 }
 
 fn intercept_run(
     trials: usize,
     seed: u64,
     gains: &ControlGains,
+    latency: Latency,
     mut trace: Option<&mut Trace>,
 ) -> ScenarioReport {
     let profile = FieldProfile::Robocup97.profile();
@@ -734,10 +790,12 @@ fn intercept_run(
         sim.place_ball(start, (crossing - start).normalize() * speed);
         let _ = sim.place_robot(me, Pose::new(robot.x, robot.y, line.y.atan2(line.x)));
         let mut used_intercept = false;
+        let mut senses = Senses::new(latency, &profile, seed.wrapping_add(trial as u64));
         let scored = play_for_goal(
             &mut sim,
             6.0,
             &gains,
+            &mut senses,
             trace.as_deref_mut(),
             |state, target| {
                 let pose = state.robots[0].pose;

@@ -15,6 +15,8 @@
 //! - [`robot_filter`]: the constant-velocity Kalman filter of each robot.
 //! - [`Tracker`] (`tracker`): one team's view of the field, frame by frame: robots kept by
 //!   association, the ball by gating and confirmation.
+//! - [`dead_reckoning`]: our own robots carried on through the commands already sent,
+//!   for a loop with latency.
 //! - [`observer`]: what a team's own world model says of its play (robots held, travel,
 //!   goals seen), for the bridges to simulators that give no truth.
 //! - [`recorded`]: a recorded stream of detection frames tracked offline, with the start
@@ -27,6 +29,7 @@ pub mod audit;
 pub mod ball_filter;
 pub mod ball_tracker;
 pub mod confirmation;
+pub mod dead_reckoning;
 pub mod observer;
 pub mod recorded;
 pub mod robot_filter;

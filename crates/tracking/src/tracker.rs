@@ -276,6 +276,25 @@ impl Tracker {
         self.model(attack_sign)
     }
 
+    /// When the newest frame the tracker took was captured, s.
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// How fast robot `id`'s measured heading turns, rad/s (0 for a robot without a
+    /// measured heading, or not tracked).
+    pub fn turn_rate(&self, id: RobotId) -> f64 {
+        self.robots
+            .iter()
+            .find(|r| r.id == id && r.heading.is_some())
+            .map_or(0.0, |r| r.turn_rate)
+    }
+
+    /// The world model as of the newest frame taken, predicted nowhere.
+    pub fn current(&self, attack_sign: f64) -> WorldModel {
+        self.model(attack_sign)
+    }
+
     /// The world model predicted to time `t` from what the tracker knows, without taking
     /// a frame (a camera frame lost or still on its way: the team decides on where its
     /// tracks' motion has taken them since, not on the last frame over again). Headings

@@ -15,7 +15,7 @@ class Match:
         seed: int = 1,
         field: str = "robocup97",
         perception: str = "detections",
-        latency: float = 0.0,
+        latency: str = "0",
         duration: Optional[float] = None,
     ) -> None: ...
     def step(self, frames: int = 1) -> int: ...

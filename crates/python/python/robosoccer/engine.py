@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from typing import Any, Optional, Sequence, Tuple
+from typing import Any, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -22,8 +22,11 @@ class Match:
         field: ``robocup97``, ``ssl-b`` or ``ssl-a``.
         perception: ``truth``, ``detections`` (noisy vision through each team's tracker)
             or ``camera`` (rendered frames through colour vision; robocup97 only).
-        latency: seconds between perception and action. This engine has no latency model
-            yet: any value but 0 raises ``ValueError``.
+        latency: the delays of the loop, for both teams: a number is the seconds from a
+            camera exposure to the world model (commands instant); a string is the CLI's
+            ``--latency`` spec: ``"0"``, ``"paper"`` (the paper's hardware: 67 ms to the
+            world model, 17 ms plus up to 8 ms to the wheels) or
+            ``"vision=MS,command=MS,jitter=MS"``. Needs a camera feed (not ``truth``).
         duration: seconds of play; ``None`` for the profile's full match (600 s).
     """
 
@@ -34,9 +37,11 @@ class Match:
         seed: int = 1,
         field: str = "robocup97",
         perception: str = "detections",
-        latency: float = 0.0,
+        latency: Union[float, str] = 0.0,
         duration: Optional[float] = None,
     ) -> None:
+        if not isinstance(latency, str):
+            latency = f"{float(latency) * 1000.0!r}ms"
         self._core = _robosoccer.Match(home, away, seed, field, perception, latency, duration)
 
     def step(self, frames: int = 1) -> int:

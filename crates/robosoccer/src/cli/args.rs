@@ -86,6 +86,11 @@ pub struct MatchOptions {
     /// dead-robot=3@120s, radio-burst=0.5s/10s, brain-crash=2@30s.
     #[arg(long, value_name = "SPEC", default_value = "", value_parser = parse_faults)]
     pub faults: faults::FaultSpec,
+    /// Latency for both teams: 0, paper (the paper's hardware: 67 ms from exposure to
+    /// world model, 17 ms plus up to 8 ms to the wheels), MS (exposure to world model), or
+    /// vision=MS,command=MS,jitter=MS.
+    #[arg(long, value_name = "SPEC", default_value = "0", value_parser = parse_latency)]
+    pub latency: sim::Latency,
 }
 
 impl MatchOptions {
@@ -106,6 +111,7 @@ impl MatchOptions {
             perception: self.perception.into(),
             association: self.assoc,
             faults: self.faults.clone(),
+            latency: self.latency,
             teams: [
                 options(self.home_without, &config.home),
                 options(self.away_without, &config.away),
@@ -140,6 +146,10 @@ impl TeamArgs {
                 .transpose()?,
         })
     }
+}
+
+pub fn parse_latency(text: &str) -> Result<sim::Latency, String> {
+    sim::Latency::parse(text).map_err(|e| e.to_string())
 }
 
 pub fn parse_faults(text: &str) -> Result<faults::FaultSpec, String> {

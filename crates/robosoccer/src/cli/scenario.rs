@@ -33,6 +33,11 @@ pub struct ScenarioArgs {
     /// alone, the rest defaults).
     #[arg(long, value_name = "FILE")]
     gains: Option<PathBuf>,
+    /// The loop's latency, as for `match --latency`: the skill decides on what it saw
+    /// that long ago, carried on to when its command acts (a perfect tracker's
+    /// prediction), and its commands reach the wheels later.
+    #[arg(long, value_name = "SPEC", default_value = "0", value_parser = super::args::parse_latency)]
+    latency: sim::Latency,
     /// Print one JSON object instead of a summary line.
     #[arg(long)]
     json: bool,
@@ -50,15 +55,15 @@ pub fn run(args: ScenarioArgs) -> ExitCode {
             Err(e) => return fail(format!("{}: {e}", path.display()), 2),
         },
     };
-    let (trials, seed) = (args.trials, args.seed);
+    let (trials, seed, latency) = (args.trials, args.seed, args.latency);
     let report = match args.name {
-        ScenarioName::Goto => scenario::goto(trials, seed, &gains),
-        ScenarioName::Avoid => scenario::avoid(trials, seed, false, &gains),
-        ScenarioName::AvoidMoving => scenario::avoid(trials, seed, true, &gains),
-        ScenarioName::Unstick => scenario::unstick(trials, seed, &gains),
-        ScenarioName::Collect => scenario::collect(trials, seed, false, &gains),
-        ScenarioName::CollectMoving => scenario::collect(trials, seed, true, &gains),
-        ScenarioName::Intercept => scenario::intercept(trials, seed, &gains),
+        ScenarioName::Goto => scenario::goto(trials, seed, &gains, latency),
+        ScenarioName::Avoid => scenario::avoid(trials, seed, false, &gains, latency),
+        ScenarioName::AvoidMoving => scenario::avoid(trials, seed, true, &gains, latency),
+        ScenarioName::Unstick => scenario::unstick(trials, seed, &gains, latency),
+        ScenarioName::Collect => scenario::collect(trials, seed, false, &gains, latency),
+        ScenarioName::CollectMoving => scenario::collect(trials, seed, true, &gains, latency),
+        ScenarioName::Intercept => scenario::intercept(trials, seed, &gains, latency),
     };
     if args.json {
         println!("{}", serde_json::to_string(&report).unwrap_or_default());
