@@ -60,7 +60,8 @@ def test_bad_arguments_raise_value_errors():
 
 def test_latency_changes_the_match_and_a_number_is_its_vision_delay():
     def robots_after_one_second(latency):
-        game = robosoccer.Match(home="cmunited", seed=3, latency=latency, duration=2.0)
+        # 1 s into a 4 s match: half time (which lines everyone up again) is at 2 s.
+        game = robosoccer.Match(home="cmunited", seed=3, latency=latency, duration=4.0)
         game.step(30)
         assert game.time == pytest.approx(1.0)
         return game.state()[1]
