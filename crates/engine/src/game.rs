@@ -16,7 +16,7 @@ use sim::{
 };
 use std::time::{Duration, Instant};
 use team::{team_by_name, Brain, Idea, Team, TeamEvent, TeamOptions, Thought, UnknownTeam};
-use tracking::dead_reckoning::{carry_on, sent_to, Motion, SentCommand};
+use tracking::dead_reckoning::{predicted_with_commands, SentCommand};
 use tracking::{Association, IdentityAudit, Situation, Tracker, TrackerConfig, WorldModel};
 
 /// What the agents perceive the world through.
@@ -211,30 +211,7 @@ fn perceive(
     match newest {
         Some(model) if !(predicts && ahead) => model,
         _ if predicts && ahead => {
-            let mut model = tracker.predicted(acts_at, attack_sign);
-            let seen = tracker.current(attack_sign);
-            for (estimate, was) in model.ours.iter_mut().zip(&seen.ours) {
-                let Some(heading) = was.heading.filter(|_| was.id == estimate.id) else {
-                    continue;
-                };
-                let sent = sent_to(own.sent, estimate.id);
-                if sent.is_empty() {
-                    continue;
-                }
-                let motion = Motion {
-                    pose: Pose {
-                        position: was.position,
-                        heading,
-                    },
-                    velocity: was.velocity,
-                    angular_velocity: tracker.turn_rate(was.id),
-                };
-                let ahead = carry_on(motion, tracker.time(), acts_at, &sent, own.robot);
-                estimate.position = ahead.pose.position;
-                estimate.heading = Some(ahead.pose.heading);
-                estimate.velocity = ahead.velocity;
-            }
-            model
+            predicted_with_commands(tracker, acts_at, attack_sign, own.sent, own.robot)
         }
         _ => tracker.current(attack_sign),
     }

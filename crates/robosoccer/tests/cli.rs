@@ -169,6 +169,10 @@ fn latency_is_named_in_the_report_and_a_bad_spec_is_refused() {
         &["match", "--perception", "truth", "--latency", "35"],
         &["truth", "latency"],
     );
+    assert_refused(
+        &["play", "--team", "blue", "--latency", "later"],
+        &["later", "--latency"],
+    );
     let out = robosoccer(&[
         "scenario",
         "collect",

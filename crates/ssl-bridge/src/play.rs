@@ -5,11 +5,13 @@
 
 use field::{DetectionFrame, FieldProfile, RobotCommand, TeamColor};
 use serde::Serialize;
+use sim::Latency;
 use ssl::prost::Message;
 use ssl::proto;
 use std::net::SocketAddr;
 use std::time::{Duration, Instant};
-use team::{team_by_name, Brain, TeamOptions};
+use team::{team_by_name, Brain, Idea, TeamOptions};
+use tracking::dead_reckoning::{predicted_with_commands, SentCommand};
 use tracking::recorded::start_positions;
 use tracking::{PlayObserver, PlayStats, Restart, Situation, Tracker, TrackerConfig};
 
@@ -44,6 +46,11 @@ pub struct PlayConfig {
     /// brains ask for a kick ([`team::Brain::kick`]); `false` plays as the paper's
     /// robots did, knocking the ball by driving through it.
     pub kick: bool,
+    /// The loop's delays the team predicts over (`play --latency`): it decides on its
+    /// world model predicted to when its commands act, `vision` (at least the packet's
+    /// own capture-to-send time) plus `command` plus half of `jitter` after the frame's
+    /// capture. [`Latency::NONE`] decides on the frame as it was captured.
+    pub latency: Latency,
 }
 
 #[derive(Debug, Clone, Default, Serialize)]
@@ -121,6 +128,12 @@ fn restart_of(command: proto::referee::Command, team: TeamColor) -> Option<Resta
 
 /// Plays until the vision stops (or `duration` is reached); `announce` hears where the
 /// viewer is served (`config.view`).
+/// A capture-to-send time above this is a clock gone wrong, not vision, s.
+const MAX_PROCESSING_S: f64 = 0.5;
+/// How long a sent command is remembered after the frame time, s: longer than any
+/// loop's delay the team predicts over.
+const SENT_MEMORY_S: f64 = 1.0;
+
 pub fn play(
     config: &PlayConfig,
     mut announce: impl FnMut(SocketAddr),
@@ -150,6 +163,10 @@ pub fn play(
         ..TrackerConfig::for_profile(p)
     };
     let mut tracker = Tracker::new(config.team, &profile, tracker_config(&profile));
+    let predicts = config.options.without.uses(Idea::Prediction);
+    // The commands sent lately, with when they act: the team's own robots are carried
+    // on through them.
+    let mut sent: Vec<(field::RobotId, SentCommand)> = Vec::new();
     let mut opening: Vec<DetectionFrame> = Vec::new();
     let scene = |p: &field::Profile| viewer::live::scene_of_team(p, config.team, built.name());
     let viewer = match config.view {
@@ -241,6 +258,7 @@ pub fn play(
                         .collect();
                     frames = built.frames(&profile);
                     tracker = Tracker::new(config.team, &profile, tracker_config(&profile));
+                    sent.clear();
                     opening.clear();
                     if let Some(v) = &viewer {
                         v.set_scene(&scene(&profile));
@@ -268,6 +286,20 @@ pub fn play(
             continue;
         }
         let mut model = tracker.update(&frame, attack_sign);
+        // Decide for the moment the commands will act: the frame is already as old as
+        // the vision took, and the commands have the radio still to cross.
+        let acts_at = if predicts && !config.latency.is_none() {
+            let processing = (d.t_sent - d.t_capture).clamp(0.0, MAX_PROCESSING_S);
+            t + config.latency.vision.max(processing)
+                + config.latency.command
+                + config.latency.jitter / 2.0
+        } else {
+            t
+        };
+        if acts_at > t {
+            sent.retain(|(_, s)| s.acts_at >= t - SENT_MEMORY_S);
+            model = predicted_with_commands(&tracker, acts_at, attack_sign, &sent, &profile.robot);
+        }
         model.situation = situation;
         model.restart = restart;
         observer.observe(&model, profile.robots_per_team);
@@ -288,6 +320,10 @@ pub fn play(
                 None
             };
             report.kick_commands += u64::from(kick.is_some());
+            if acts_at > t {
+                let id = field::RobotId::new(config.team, n as u8);
+                sent.push((id, SentCommand { acts_at, command }));
+            }
             commands.push((n as u32, v / 1000.0, omega, kick));
         }
         let bytes = match config.simulator {

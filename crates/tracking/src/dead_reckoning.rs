@@ -4,6 +4,7 @@
 //! a prediction at the robots' last velocities misses every turn and stop they make, one
 //! through the commands (a Smith predictor) follows them.
 
+use crate::{Tracker, WorldModel};
 use field::{normalize_angle, Pose, RobotCommand, RobotId, RobotModel, Vec2};
 
 /// A command on its way to a robot, and when it reaches (or reached) the wheels.
@@ -21,6 +22,43 @@ pub struct Motion {
     pub velocity: Vec2,
     /// rad/s.
     pub angular_velocity: f64,
+}
+
+/// The tracker's world model predicted on to `acts_at`, when a command decided now will
+/// act: the ball and the opponents as [`Tracker::predicted`] has them, the team's own
+/// robots carried on from their estimates through the commands `sent` to them (the
+/// team's, oldest first). A robot with no command on record is left as predicted.
+pub fn predicted_with_commands(
+    tracker: &Tracker,
+    acts_at: f64,
+    attack_sign: f64,
+    sent: &[(RobotId, SentCommand)],
+    model: &RobotModel,
+) -> WorldModel {
+    let mut ahead = tracker.predicted(acts_at, attack_sign);
+    let seen = tracker.current(attack_sign);
+    for (estimate, was) in ahead.ours.iter_mut().zip(&seen.ours) {
+        let Some(heading) = was.heading.filter(|_| was.id == estimate.id) else {
+            continue;
+        };
+        let commands = sent_to(sent, estimate.id);
+        if commands.is_empty() {
+            continue;
+        }
+        let motion = Motion {
+            pose: Pose {
+                position: was.position,
+                heading,
+            },
+            velocity: was.velocity,
+            angular_velocity: tracker.turn_rate(was.id),
+        };
+        let carried = carry_on(motion, tracker.time(), acts_at, &commands, model);
+        estimate.position = carried.pose.position;
+        estimate.heading = Some(carried.pose.heading);
+        estimate.velocity = carried.velocity;
+    }
+    ahead
 }
 
 /// The commands of `sent` (a team's, oldest first) that went to `robot`, oldest first.
@@ -129,6 +167,45 @@ mod tests {
         assert!(later.pose.position.x > 0.0);
         // No farther than at the end speed all along.
         assert!(later.pose.position.x < bound * 0.1);
+    }
+
+    #[test]
+    fn own_robots_are_carried_on_through_the_commands_sent_to_them() {
+        use crate::TrackerConfig;
+        use field::TeamColor;
+        let profile = FieldProfile::Robocup97.profile();
+        let me = RobotId::new(TeamColor::Blue, 1);
+        let config = TrackerConfig::for_profile(&profile);
+        let mut tracker = Tracker::new(TeamColor::Blue, &profile, config);
+        tracker.reset(
+            0.0,
+            &[(me, Pose::new(-500.0, 0.0, 0.0))],
+            Some(Vec2::zeros()),
+        );
+        let go = SentCommand {
+            acts_at: 0.0,
+            command: RobotCommand::Velocity {
+                v: 600.0,
+                omega: 0.0,
+            },
+        };
+        let x_at = |sent: &[(RobotId, SentCommand)]| {
+            predicted_with_commands(&tracker, 0.3, 1.0, sent, &profile.robot)
+                .robot(1)
+                .map(|r| r.position.x)
+        };
+        // Standing, with nothing sent, it stays; sent forward, it is ahead along its
+        // heading by what the wheels can have done in 0.3 s.
+        let still = x_at(&[]).unwrap_or(f64::NAN);
+        let moved = x_at(&[(me, go)]).unwrap_or(f64::NAN);
+        assert!((still + 500.0).abs() < 1.0, "{still}");
+        assert!(
+            moved > still + 50.0 && moved < still + 600.0 * 0.3 + 1.0,
+            "{moved}"
+        );
+        // Commands to another robot do not move this one.
+        let other = RobotId::new(TeamColor::Blue, 2);
+        assert_eq!(x_at(&[(other, go)]), x_at(&[]));
     }
 
     #[test]

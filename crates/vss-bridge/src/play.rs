@@ -7,9 +7,11 @@
 use crate::placement::{kickoff_from_spots, placement, placement_message, Restart};
 use field::{DetectionFrame, FieldProfile, Pose, RobotCommand, RobotId, TeamColor};
 use serde::Serialize;
+use sim::Latency;
 use std::net::SocketAddr;
 use std::time::{Duration, Instant};
-use team::{team_by_name, Brain, TeamOptions};
+use team::{team_by_name, Brain, Idea, TeamOptions};
+use tracking::dead_reckoning::{predicted_with_commands, SentCommand};
 use tracking::{Situation, Tracker, TrackerConfig};
 use vss::prost::Message;
 
@@ -44,6 +46,10 @@ pub struct PlayConfig {
     pub timeout: Duration,
     /// The network interface for multicast (any when `None`).
     pub interface: Option<std::net::Ipv4Addr>,
+    /// The loop's delays the team predicts over (`play --latency`): it decides on its
+    /// world model predicted `vision` plus `command` plus half of `jitter` past the
+    /// frame's step. [`Latency::NONE`] decides on the frame as it was.
+    pub latency: Latency,
 }
 
 #[derive(Debug, Clone, Default, Serialize)]
@@ -79,10 +85,26 @@ struct Squad {
     brains: Vec<Box<dyn Brain>>,
     tracker: Tracker,
     started: bool,
+    color: TeamColor,
+    /// How far past a frame the team decides for (0: on the frame as it was), s.
+    lookahead: f64,
+    /// When this frame's commands act.
+    acts_at: f64,
+    /// The commands sent lately, with when they act: the team's own robots are carried
+    /// on through them.
+    sent: Vec<(RobotId, SentCommand)>,
 }
 
+/// How long a sent command is remembered after the frame time, s.
+const SENT_MEMORY_S: f64 = 1.0;
+
 impl Squad {
-    fn new(team: &dyn team::Team, color: TeamColor, profile: field::Profile) -> Squad {
+    fn new(
+        team: &dyn team::Team,
+        color: TeamColor,
+        profile: field::Profile,
+        lookahead: f64,
+    ) -> Squad {
         let config = TrackerConfig {
             use_ids: true,
             ..TrackerConfig::for_profile(&profile)
@@ -93,6 +115,10 @@ impl Squad {
                 .collect(),
             tracker: Tracker::new(color, &profile, config),
             started: false,
+            color,
+            lookahead,
+            acts_at: 0.0,
+            sent: Vec::new(),
             profile,
         }
     }
@@ -104,6 +130,17 @@ impl Squad {
         attack_sign: f64,
         situation: Situation,
     ) -> Vec<RobotCommand> {
+        let model = self.model(frame, attack_sign, situation);
+        self.brains.iter_mut().map(|b| b.decide(&model)).collect()
+    }
+
+    /// The world model the brains decide on this frame.
+    fn model(
+        &mut self,
+        frame: DetectionFrame,
+        attack_sign: f64,
+        situation: Situation,
+    ) -> tracking::WorldModel {
         if !self.started {
             // FIRASim reports every robot with its number and heading: the first frame
             // is where everyone starts.
@@ -122,8 +159,29 @@ impl Squad {
             self.started = true;
         }
         let mut model = self.tracker.update(&frame, attack_sign);
+        self.acts_at = frame.t + self.lookahead;
+        if self.lookahead > 0.0 {
+            self.sent
+                .retain(|(_, s)| s.acts_at >= frame.t - SENT_MEMORY_S);
+            model = predicted_with_commands(
+                &self.tracker,
+                self.acts_at,
+                attack_sign,
+                &self.sent,
+                &self.profile.robot,
+            );
+        }
         model.situation = situation;
-        self.brains.iter_mut().map(|b| b.decide(&model)).collect()
+        model
+    }
+
+    /// Robot `n`'s command of this frame went out.
+    fn sent(&mut self, n: usize, command: RobotCommand) {
+        if self.lookahead > 0.0 {
+            let id = RobotId::new(self.color, n as u8);
+            let acts_at = self.acts_at;
+            self.sent.push((id, SentCommand { acts_at, command }));
+        }
     }
 }
 
@@ -160,7 +218,13 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
     let built = team_by_name(&config.team_name, &config.options)
         .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e.to_string()))?;
     let mut field = config.field;
-    let mut squad = Squad::new(built.as_ref(), config.team, field.profile());
+    // A team without prediction decides on the frame as it was, whatever the loop.
+    let lookahead = if config.options.without.uses(Idea::Prediction) {
+        config.latency.mean_loop()
+    } else {
+        0.0
+    };
+    let mut squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
     let our_color = match config.team {
         TeamColor::Blue => vss::Color::Blue,
         TeamColor::Yellow => vss::Color::Yellow,
@@ -228,7 +292,7 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
         if let Some(p) = env.field.as_ref().and_then(vss::convert::profile_of) {
             if p != field {
                 field = p;
-                squad = Squad::new(built.as_ref(), config.team, field.profile());
+                squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
             }
         }
         let Some(frame) = env.frame.as_ref() else {
@@ -237,7 +301,7 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
         // Simulated time from the step (ms); a step that goes back is a restarted
         // simulator: start over with fresh filters.
         if last_step.is_some_and(|s| env.step < s) {
-            squad = Squad::new(built.as_ref(), config.team, field.profile());
+            squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
             first_step = None;
         }
         last_step = Some(env.step);
@@ -295,6 +359,7 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
                 } else {
                     c
                 };
+                squad.sent(n, c);
                 wheel_command(n, config.team, c, &squad.profile)
             })
             .collect();
@@ -319,6 +384,44 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn over_a_loop_delay_the_team_decides_where_its_commands_will_have_taken_it() {
+        let profile = FieldProfile::Vss3v3.profile();
+        let built = team_by_name("cmunited", &TeamOptions::default()).unwrap();
+        let frame = |t: f64| DetectionFrame {
+            t,
+            robots: vec![field::RobotDetection {
+                team: TeamColor::Blue,
+                id: Some(0),
+                x: -300.0,
+                y: 0.0,
+                orientation_rad: Some(0.0),
+            }],
+            balls: vec![field::BallDetection { x: 0.0, y: 0.0 }],
+        };
+        let ahead_after_a_forward_command = |lookahead: f64| {
+            let mut squad = Squad::new(built.as_ref(), TeamColor::Blue, profile, lookahead);
+            // Ten frames of forward commands; the camera still sees the robot standing.
+            for k in 0..10 {
+                let _ = squad.model(frame(k as f64 / 60.0), 1.0, Situation::default());
+                squad.sent(
+                    0,
+                    RobotCommand::Velocity {
+                        v: 500.0,
+                        omega: 0.0,
+                    },
+                );
+            }
+            let model = squad.model(frame(10.0 / 60.0), 1.0, Situation::default());
+            model.robot(0).map_or(f64::NAN, |r| r.position.x + 300.0)
+        };
+        // Deciding on the frame as it was, the robot is where the camera saw it; 100 ms
+        // ahead, it is where the commands acting by then will have carried it (the
+        // first acts from 0.1 s: 0.1 s of the wheels' 3 m/s^2 is 15 mm).
+        assert!(ahead_after_a_forward_command(0.0).abs() < 1.0);
+        assert!(ahead_after_a_forward_command(0.1) > 8.0);
+    }
 
     #[test]
     fn a_turn_on_the_spot_is_opposite_wheel_speeds_in_rad_per_s() {

@@ -81,6 +81,7 @@ fn play_against_firasim_in_a_network_namespace() {
         duration: Some(seconds),
         timeout: Duration::from_secs(10),
         interface: None,
+        latency: sim::Latency::NONE,
     };
     let blue = client(TeamColor::Blue, "cmunited");
     let yellow = client(TeamColor::Yellow, "chaser");

@@ -31,6 +31,7 @@ fn client(
         duration: None,
         timeout: Duration::from_secs(2),
         interface: None,
+        latency: sim::Latency::NONE,
     }
 }
 

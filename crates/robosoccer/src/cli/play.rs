@@ -1,7 +1,9 @@
 //! `robosoccer play`: a team as an SSL client of a simulator or a real field, or as a
 //! FIRASim client (VSS).
 
-use super::args::{field_names, field_profile, parse_duration, team_color, team_colors, TeamArgs};
+use super::args::{
+    field_names, field_profile, parse_duration, parse_latency, team_color, team_colors, TeamArgs,
+};
 use super::{announce, fail};
 use clap::{Args, ValueEnum};
 use field::TeamColor;
@@ -75,6 +77,12 @@ pub struct PlayArgs {
     /// driving through it).
     #[arg(long)]
     no_kick: bool,
+    /// The real loop's delays for the team to predict over, as for `match --latency`: it
+    /// decides on its world model predicted to when its commands act, `vision` (for SSL
+    /// vision, at least each packet's own capture-to-send time) plus `command` plus half
+    /// of `jitter` after the capture. 0 decides on each frame as it was captured.
+    #[arg(long, value_name = "SPEC", default_value = "0", value_parser = parse_latency)]
+    latency: sim::Latency,
     #[arg(long)]
     json: bool,
 }
@@ -127,6 +135,7 @@ pub fn run(args: PlayArgs) -> ExitCode {
         interface: args.interface,
         view: args.view,
         kick: !args.no_kick,
+        latency: args.latency,
     };
     match ssl_bridge::play::play(&config, |addr| announce(addr, "")) {
         Ok(report) => {
@@ -192,6 +201,7 @@ fn run_firasim(
         duration: args.duration,
         timeout: std::time::Duration::from_secs(5),
         interface: args.interface,
+        latency: args.latency,
     };
     match vss_bridge::play::play(&config) {
         Ok(report) => {
