@@ -7,6 +7,7 @@
 use serde_json::{json, Value};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{SocketAddr, TcpStream};
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
@@ -19,6 +20,19 @@ struct Killed(Child);
 impl Drop for Killed {
     fn drop(&mut self) {
         let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// A child in a process group of its own, killed with its whole group when dropped:
+/// `script` runs the match as its own child, which killing `script` alone would leave
+/// running (and, its terminal gone, spinning) after the test.
+struct KilledGroup(Child);
+
+impl Drop for KilledGroup {
+    fn drop(&mut self) {
+        let group = format!("-{}", self.0.id());
+        let _ = Command::new("kill").args(["-KILL", "--", &group]).status();
         let _ = self.0.wait();
     }
 }
@@ -837,6 +851,7 @@ fn the_joystick_in_the_terminal_drives_too() {
         env!("CARGO_BIN_EXE_robosoccer")
     );
     let mut child = Command::new("script")
+        .process_group(0)
         .args(["-qfec", &command, "/dev/null"])
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -845,7 +860,7 @@ fn the_joystick_in_the_terminal_drives_too() {
         .unwrap();
     let mut keys = child.stdin.take().unwrap();
     let stdout = child.stdout.take().unwrap();
-    let _child = Killed(child);
+    let _child = KilledGroup(child);
     line_with(stdout, "viewer: http://", Duration::from_secs(60));
     let addr = SocketAddr::from(([127, 0, 0, 1], port));
     // Let raw mode settle, then hold the up arrow (a terminal repeats a held key).
