@@ -7,7 +7,6 @@
 use serde_json::{json, Value};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{SocketAddr, TcpStream};
-use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
@@ -24,15 +23,44 @@ impl Drop for Killed {
     }
 }
 
-/// A child in a process group of its own, killed with its whole group when dropped:
-/// `script` runs the match as its own child, which killing `script` alone would leave
-/// running (and, its terminal gone, spinning) after the test.
-struct KilledGroup(Child);
+/// A child killed with every process under it when dropped: `script` runs the match in
+/// a session of its own, which killing `script` alone would leave running (and, its
+/// terminal gone, spinning) after the test.
+struct KilledTree(Child);
 
-impl Drop for KilledGroup {
+/// The processes whose parent is `pid`, from /proc.
+fn children_of(pid: u32) -> Vec<u32> {
+    let Ok(entries) = std::fs::read_dir("/proc") else {
+        return Vec::new();
+    };
+    entries
+        .filter_map(|e| e.ok()?.file_name().to_str()?.parse::<u32>().ok())
+        .filter(|child| {
+            std::fs::read_to_string(format!("/proc/{child}/stat"))
+                .ok()
+                .and_then(|stat| {
+                    // "pid (name) state ppid ...": the name may hold spaces.
+                    let rest = &stat[stat.rfind(')')? + 1..];
+                    rest.split_whitespace().nth(1)?.parse::<u32>().ok()
+                })
+                == Some(pid)
+        })
+        .collect()
+}
+
+impl Drop for KilledTree {
     fn drop(&mut self) {
-        let group = format!("-{}", self.0.id());
-        let _ = Command::new("kill").args(["-KILL", "--", &group]).status();
+        let mut tree = vec![self.0.id()];
+        let mut i = 0;
+        while i < tree.len() {
+            let more = children_of(tree[i]);
+            tree.extend(more);
+            i += 1;
+        }
+        let pids: Vec<String> = tree.iter().map(u32::to_string).collect();
+        let _ = Command::new("sh")
+            .args(["-c", &format!("kill -KILL {} 2>/dev/null", pids.join(" "))])
+            .status();
         let _ = self.0.wait();
     }
 }
@@ -851,7 +879,6 @@ fn the_joystick_in_the_terminal_drives_too() {
         env!("CARGO_BIN_EXE_robosoccer")
     );
     let mut child = Command::new("script")
-        .process_group(0)
         .args(["-qfec", &command, "/dev/null"])
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -860,7 +887,7 @@ fn the_joystick_in_the_terminal_drives_too() {
         .unwrap();
     let mut keys = child.stdin.take().unwrap();
     let stdout = child.stdout.take().unwrap();
-    let _child = KilledGroup(child);
+    let _child = KilledTree(child);
     line_with(stdout, "viewer: http://", Duration::from_secs(60));
     let addr = SocketAddr::from(([127, 0, 0, 1], port));
     // Let raw mode settle, then hold the up arrow (a terminal repeats a held key).
