@@ -11,7 +11,7 @@ use ssl::proto;
 use std::net::SocketAddr;
 use std::time::{Duration, Instant};
 use team::{team_by_name, Brain, Idea, TeamOptions};
-use tracking::dead_reckoning::{predicted_with_commands, SentCommand};
+use tracking::dead_reckoning::{predicted_with_commands, SentCommand, SENT_MEMORY_S};
 use tracking::recorded::start_positions;
 use tracking::{PlayObserver, PlayStats, Restart, Situation, Tracker, TrackerConfig};
 
@@ -126,14 +126,11 @@ fn restart_of(command: proto::referee::Command, team: TeamColor) -> Option<Resta
     })
 }
 
-/// Plays until the vision stops (or `duration` is reached); `announce` hears where the
-/// viewer is served (`config.view`).
 /// A capture-to-send time above this is a clock gone wrong, not vision, s.
 const MAX_PROCESSING_S: f64 = 0.5;
-/// How long a sent command is remembered after the frame time, s: longer than any
-/// loop's delay the team predicts over.
-const SENT_MEMORY_S: f64 = 1.0;
 
+/// Plays until the vision stops (or `duration` is reached); `announce` hears where the
+/// viewer is served (`config.view`).
 pub fn play(
     config: &PlayConfig,
     mut announce: impl FnMut(SocketAddr),

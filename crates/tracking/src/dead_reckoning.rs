@@ -61,6 +61,10 @@ pub fn predicted_with_commands(
     ahead
 }
 
+/// How long a bridge (`play`) remembers a sent command after the frame time, s: longer
+/// than any loop's delay a team predicts over there.
+pub const SENT_MEMORY_S: f64 = 1.0;
+
 /// The commands of `sent` (a team's, oldest first) that went to `robot`, oldest first.
 pub fn sent_to(sent: &[(RobotId, SentCommand)], robot: RobotId) -> Vec<SentCommand> {
     sent.iter()

@@ -11,7 +11,7 @@ use sim::Latency;
 use std::net::SocketAddr;
 use std::time::{Duration, Instant};
 use team::{team_by_name, Brain, Idea, TeamOptions};
-use tracking::dead_reckoning::{predicted_with_commands, SentCommand};
+use tracking::dead_reckoning::{predicted_with_commands, SentCommand, SENT_MEMORY_S};
 use tracking::{Situation, Tracker, TrackerConfig};
 use vss::prost::Message;
 
@@ -94,9 +94,6 @@ struct Squad {
     /// on through them.
     sent: Vec<(RobotId, SentCommand)>,
 }
-
-/// How long a sent command is remembered after the frame time, s.
-const SENT_MEMORY_S: f64 = 1.0;
 
 impl Squad {
     fn new(
