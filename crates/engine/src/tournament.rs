@@ -110,6 +110,8 @@ pub struct Standing {
     pub goals_for: u64,
     pub goals_against: u64,
     pub mean_goal_diff: f64,
+    /// Unbounded (written as nulls) below two games.
+    #[serde(with = "interval")]
     pub ci95: [f64; 2],
     pub passes_completed_per_game: f64,
     /// Sum over games of the squared goal difference.
@@ -195,6 +197,21 @@ impl Standing {
             let half = student_t_975(self.games - 1) * (variance / n).sqrt();
             [mean - half, mean + half]
         };
+    }
+}
+
+/// An interval in JSON: an unbounded end (one game has no interval) is `null`, which JSON
+/// has instead of infinity; read back as unbounded.
+mod interval {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(ci: &[f64; 2], s: S) -> Result<S::Ok, S::Error> {
+        ci.map(|end| end.is_finite().then_some(end)).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+        let [lo, hi] = <[Option<f64>; 2]>::deserialize(d)?;
+        Ok([lo.unwrap_or(f64::NEG_INFINITY), hi.unwrap_or(f64::INFINITY)])
     }
 }
 
@@ -481,6 +498,17 @@ mod tests {
         even.merge(&odd);
         even.finish();
         assert_eq!(whole, even);
+    }
+
+    #[test]
+    fn a_one_game_standing_survives_json() {
+        let mut s = Standing::empty("x");
+        s.add(&game(2, 1));
+        s.finish();
+        assert_eq!(s.ci95, [f64::NEG_INFINITY, f64::INFINITY]);
+        let text = serde_json::to_string(&s).unwrap();
+        assert!(text.contains("\"ci95\":[null,null]"), "{text}");
+        assert_eq!(serde_json::from_str::<Standing>(&text).unwrap(), s);
     }
 
     #[test]

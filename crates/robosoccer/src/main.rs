@@ -52,6 +52,9 @@ enum Command {
     /// Play many seeded matches against one or more opponents, in parallel, and report
     /// the standings (`tournament merge FILES...` adds up shard reports).
     Tournament(cli::tournament::TournamentArgs),
+    /// Tune the locker-room agreement with CMA-ES: candidates scored by seeded
+    /// tournaments, the best evaluated on fresh seeds (`--shard`, `--merge` to spread it).
+    Tune(cli::tune::TuneArgs),
 }
 
 fn main() -> ExitCode {
@@ -93,5 +96,6 @@ fn main() -> ExitCode {
         Command::Agent(args) => cli::agent::run(args),
         Command::View(args) => cli::view::run(args),
         Command::Tournament(args) => cli::tournament::run(args),
+        Command::Tune(args) => cli::tune::run(args),
     }
 }

@@ -171,6 +171,80 @@ fn bad_team_options_are_refused_with_one_line() {
 }
 
 #[test]
+fn the_away_team_can_play_its_own_agreement() {
+    let dir = std::env::temp_dir().join(format!("robosoccer-away-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shipped = include_str!("../../team/cmunited97.toml");
+    let other = dir.join("defensive.toml");
+    std::fs::write(
+        &other,
+        shipped.replace(
+            "default_formation = \"balanced\"",
+            "default_formation = \"defensive\"",
+        ),
+    )
+    .unwrap();
+    let other = other.to_str().unwrap();
+    let args = [
+        "match",
+        "--json",
+        "--home",
+        "cmunited",
+        "--away",
+        "cmunited",
+        "--seed",
+        "4",
+        "--duration",
+        "60",
+    ];
+    let report = |extra: &[&str]| {
+        let mut all = args.to_vec();
+        all.extend_from_slice(extra);
+        let mut r = json(&all);
+        r.as_object_mut().unwrap().remove("wall_time_s");
+        r
+    };
+    let shipped_both = report(&[]);
+    // The away team alone plays the other agreement: not the match of the shipped one,
+    // and not the match where both teams play it.
+    let away_only = report(&["--away-team-config", other]);
+    let both = report(&["--team-config", other]);
+    assert_ne!(away_only, shipped_both);
+    assert_ne!(away_only, both);
+    refused(
+        &["match", "--away-team-config", "/nonexistent/away.toml"],
+        &["cannot read", "away.toml"],
+    );
+    // In a tournament too: the away agreement reaches the cmunited opponent (a chaser in
+    // the list plays as it is), and --team-config reaches both sides.
+    let tournament = |extra: &[&str]| {
+        let mut all = vec![
+            "tournament",
+            "--json",
+            "--away",
+            "cmunited,chaser",
+            "--games",
+            "4",
+            "--duration",
+            "60",
+            "--seed",
+            "9",
+        ];
+        all.extend_from_slice(extra);
+        json(&all)["results"].clone()
+    };
+    let plain = tournament(&[]);
+    let away_only = tournament(&["--away-team-config", other]);
+    assert_ne!(away_only[0], plain[0]);
+    assert_eq!(away_only[1], plain[1], "chaser is not cmunited");
+    assert_eq!(
+        tournament(&["--team-config", other]),
+        tournament(&["--team-config", other, "--away-team-config", other])
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn a_tournament_reports_standings_and_its_shards_merge_into_the_whole() {
     let base = [
         "tournament",

@@ -151,7 +151,7 @@ pub enum TeamEvent {
 }
 
 /// How to build a team: ideas switched off, and a locker-room agreement other than the
-/// shipped one (teams without these ideas refuse them).
+/// shipped one (teams without ideas refuse them; teams without an agreement ignore it).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TeamOptions {
     pub without: Ablations,
@@ -194,15 +194,15 @@ pub const TEAM_NAMES: [&str; 4] = ["idle", "chaser", "goalside", "cmunited"];
 pub enum UnknownTeam {
     #[error("unknown team '{0}' (valid: idle, chaser, goalside, cmunited)")]
     Name(String),
-    #[error(
-        "team '{0}' has no ideas to switch off and no locker-room agreement (only cmunited has)"
-    )]
+    #[error("team '{0}' has no ideas to switch off (only cmunited has)")]
     NoOptions(String),
 }
 
 /// The team called `name`, built with `options`.
 pub fn team_by_name(name: &str, options: &TeamOptions) -> Result<Box<dyn Team>, UnknownTeam> {
-    let plain = options.without.is_none() && options.agreement.is_none();
+    // A locker-room agreement is for the teams that have one (`--team-config` plays every
+    // cmunited team of a match or tournament); the others play as they are.
+    let plain = options.without.is_none();
     match name {
         "idle" | "chaser" | "goalside" if !plain => Err(UnknownTeam::NoOptions(name.to_string())),
         "idle" => Ok(Box::new(idle::Idle)),

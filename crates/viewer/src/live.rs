@@ -585,11 +585,20 @@ mod terminal {
             let (s, q, r) = (state.clone(), quit.clone(), running.clone());
             let thread = std::thread::spawn(move || {
                 while r.load(Ordering::Relaxed) {
-                    if !event::poll(Duration::from_millis(50)).unwrap_or(false) {
-                        continue;
-                    }
-                    let Ok(Event::Key(key)) = event::read() else {
-                        continue;
+                    // An error means the terminal is gone (hung up, closed): nobody is
+                    // left to drive, and polling it again would spin at a full core.
+                    let key = match event::poll(Duration::from_millis(50)) {
+                        Ok(false) => continue,
+                        Ok(true) => event::read(),
+                        Err(e) => Err(e),
+                    };
+                    let key = match key {
+                        Ok(Event::Key(key)) => key,
+                        Ok(_) => continue,
+                        Err(_) => {
+                            q.store(true, Ordering::Relaxed);
+                            break;
+                        }
                     };
                     if key.kind == KeyEventKind::Release {
                         continue;
@@ -629,7 +638,7 @@ mod terminal {
             (at.elapsed().as_secs_f64() < PRESS).then_some((forward, turn))
         }
 
-        /// Ctrl-C, q or Esc was pressed.
+        /// Ctrl-C, q or Esc was pressed, or the terminal went away.
         pub fn quit(&self) -> bool {
             self.quit.load(Ordering::Relaxed)
         }

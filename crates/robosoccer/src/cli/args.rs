@@ -78,9 +78,14 @@ pub struct MatchOptions {
     #[arg(long, value_name = "LIST", default_value = "", value_parser = parse_ablations)]
     pub away_without: Ablations,
     /// A locker-room agreement (TOML) for every cmunited team, instead of the shipped
-    /// one (`crates/team/cmunited97.toml`).
+    /// one (`crates/team/cmunited97.toml`); the away team's too unless
+    /// --away-team-config says otherwise.
     #[arg(long, value_name = "FILE")]
     pub team_config: Option<PathBuf>,
+    /// A locker-room agreement for the away team alone (cmunited; default: as
+    /// --team-config): a tuned agreement against the shipped one.
+    #[arg(long, value_name = "FILE")]
+    pub away_team_config: Option<PathBuf>,
     /// Faults struck on the home team's camera feed, radio and brains, comma-separated:
     /// vision-dropout=0.3, blackout=2s@60s, jitter=10ms, latency-spike=200ms@90s[+3s],
     /// dead-robot=3@120s, radio-burst=0.5s/10s, brain-crash=2@30s.
@@ -102,9 +107,15 @@ impl MatchOptions {
             .as_deref()
             .map(load_agreement)
             .transpose()?;
-        let options = |without: Ablations, name: &str| TeamOptions {
+        let away_agreement = match &self.away_team_config {
+            Some(path) => Some(load_agreement(path)?),
+            None => agreement.clone(),
+        };
+        // Teams without an agreement (chaser, ...) ignore one (`team::team_by_name`): a
+        // tournament's away agreement is for its cmunited opponents.
+        let options = |without: Ablations, agreement: &Option<LockerRoom>| TeamOptions {
             without,
-            agreement: agreement.clone().filter(|_| name == "cmunited"),
+            agreement: agreement.clone(),
         };
         Ok(MatchConfig {
             field,
@@ -113,8 +124,8 @@ impl MatchOptions {
             faults: self.faults.clone(),
             latency: self.latency,
             teams: [
-                options(self.home_without, &config.home),
-                options(self.away_without, &config.away),
+                options(self.home_without, &agreement),
+                options(self.away_without, &away_agreement),
             ],
             ..config
         })
@@ -157,7 +168,7 @@ pub fn parse_faults(text: &str) -> Result<faults::FaultSpec, String> {
 }
 
 /// The locker-room agreement in the TOML file at `path`.
-fn load_agreement(path: &Path) -> Result<LockerRoom, String> {
+pub fn load_agreement(path: &Path) -> Result<LockerRoom, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     // The agreement is for the paper's five robots, whatever the field.

@@ -12,6 +12,7 @@ pub mod server;
 pub mod sim;
 pub mod tournament;
 pub mod track;
+pub mod tune;
 pub mod view;
 pub mod vision;
 
@@ -26,6 +27,18 @@ use std::process::ExitCode;
 pub fn fail(message: impl Display, code: u8) -> ExitCode {
     eprintln!("error: {message}");
     ExitCode::from(code)
+}
+
+/// A progress bar counting games (`tournament`, `tune`).
+pub fn games_bar(len: u64) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} games, {elapsed} elapsed, {eta} left",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
 }
 
 /// Says where the viewer is, at once (scripts and tests wait for the line).
@@ -47,6 +60,7 @@ Play and watch a match
 Tournaments and ablations
   tournament            robosoccer tournament --away chaser,idle --games 100
   without an idea       robosoccer tournament --home-without passing --games 100
+  tune                  CMA-ES over the agreement: robosoccer tune --space space.toml
 
 Talk to other systems
   play                  a team in grSim: robosoccer play --team blue --vision 224.5.23.2:10020

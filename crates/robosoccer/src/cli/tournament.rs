@@ -6,7 +6,6 @@ use clap::builder::PossibleValuesParser;
 use clap::{Args, Subcommand};
 use engine::tournament::{self, Shard, TournamentReport};
 use engine::MatchConfig;
-use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -84,11 +83,7 @@ pub fn run(args: TournamentArgs) -> ExitCode {
         shard: args.shard,
     };
     let total = (0..args.games).filter(|g| args.shard.plays(*g)).count() * args.away.len();
-    let bar = ProgressBar::new(total as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} games, {elapsed} elapsed, {eta} left")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = super::games_bar(total as u64);
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
