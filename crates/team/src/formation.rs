@@ -128,23 +128,24 @@ pub struct Tactics {
 }
 
 impl Default for Tactics {
+    /// The shipped agreement's values (several tuned by `robosoccer tune`; docs/tune.md).
     fn default() -> Self {
         Tactics {
-            mode_hysteresis: 60.0,
-            wrong_side_penalty: 200.0,
-            inactive_follow: [0.1, 0.2],
-            near_ball: 300.0,
+            mode_hysteresis: 127.0,
+            wrong_side_penalty: 536.0,
+            inactive_follow: [0.288, 0.218],
+            near_ball: 518.0,
             pass_lead: 150.0,
             shot_post_margin: 80.0,
             restart_lead: 4.0,
-            defender_guard: 0.4,
+            defender_guard: 0.15,
             defender_spread: 120.0,
             defender_min_depth: 300.0,
             clear_depth: 0.0,
             clear_length: 700.0,
-            jam_depth: 1000.0,
+            jam_depth: 1090.0,
             kick_hysteresis: 0.3,
-            min_pass_gain: 500.0,
+            min_pass_gain: 1020.0,
             tackle_sideways: 1000.0,
             tackle_reach: 40.0,
             support_team_size: 6,
@@ -459,7 +460,7 @@ mod tests {
         assert_eq!(
             a.ball_handling,
             BallHandlingParams {
-                lead_time: 0.05,
+                lead_time: 0.088,
                 ..BallHandlingParams::default()
             }
         );
@@ -554,7 +555,7 @@ mod tests {
         );
         let e = LockerRoom::parse(&two_keepers, 5).unwrap_err();
         assert_eq!(e.key, "formations.balanced.positions");
-        let unknown = CMUNITED97.replace("pass_bias = 0.5", "pass_bias = 0.5\nshoot_always = true");
+        let unknown = CMUNITED97.replace("[evaluation]\n", "[evaluation]\nshoot_always = true\n");
         let e = LockerRoom::parse(&unknown, 5).unwrap_err();
         assert!(e.reason.contains("shoot_always"), "{e}");
         let e = LockerRoom::parse(CMUNITED97, 6).unwrap_err();
