@@ -454,7 +454,8 @@ impl Tuner {
                 },
                 TeamOptions {
                     without: away_options.without,
-                    agreement: (away == "cmunited").then(|| self.setup.base.clone()),
+                    // Kept by cmunited opponents only (`team::team_by_name`).
+                    agreement: Some(self.setup.base.clone()),
                 },
             ],
             ..self.config.clone()

@@ -111,21 +111,23 @@ impl MatchOptions {
             Some(path) => Some(load_agreement(path)?),
             None => agreement.clone(),
         };
-        // Teams without an agreement (chaser, ...) ignore one (`team::team_by_name`): a
-        // tournament's away agreement is for its cmunited opponents.
-        let options = |without: Ablations, agreement: &Option<LockerRoom>| TeamOptions {
-            without,
-            agreement: agreement.clone(),
-        };
         Ok(MatchConfig {
             field,
             perception: self.perception.into(),
             association: self.assoc,
             faults: self.faults.clone(),
             latency: self.latency,
+            // Teams without an agreement (chaser, ...) ignore one (`team::team_by_name`):
+            // a tournament's away agreement is for its cmunited opponents.
             teams: [
-                options(self.home_without, &agreement),
-                options(self.away_without, &away_agreement),
+                TeamOptions {
+                    without: self.home_without,
+                    agreement,
+                },
+                TeamOptions {
+                    without: self.away_without,
+                    agreement: away_agreement,
+                },
             ],
             ..config
         })
