@@ -216,8 +216,13 @@ pub struct RobotModel {
     /// Top wheel speed, mm/s (for the CMUnited-97 robot, from the paper's 30 mm-per-frame
     /// association bound).
     pub top_speed: f64,
-    /// Bound on each wheel speed controller's acceleration, mm/s^2.
+    /// Bound on each wheel speed controller's acceleration, mm/s^2 ...
     pub wheel_acceleration: f64,
+    /// ... and on its deceleration towards a slower speed of the same sense, mm/s^2
+    /// (`None`: the same; FIRASim's VSS robot brakes about five times harder than it
+    /// speeds up).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel_braking: Option<f64>,
     /// The speed the skills drive at on a straight path (the control law's base speed
     /// `alpha`), mm/s: at most the top speed, the rest is left for turning.
     pub cruise_speed: f64,
@@ -233,6 +238,17 @@ pub struct RobotModel {
 }
 
 impl RobotModel {
+    /// The wheel speed a controller reaches from `current` towards `target` in `dt`
+    /// seconds, bounded by the acceleration or, slowing in the same sense, the braking.
+    pub fn ramp_wheel(&self, current: f64, target: f64, dt: f64) -> f64 {
+        let slowing = target * current >= 0.0 && target.abs() < current.abs();
+        let bound = match self.wheel_braking {
+            Some(braking) if slowing => braking,
+            _ => self.wheel_acceleration,
+        };
+        current + (target - current).clamp(-bound * dt, bound * dt)
+    }
+
     /// Top rotational speed, rad/s: both wheels at top speed in opposite directions.
     pub fn top_angular_speed(&self) -> f64 {
         2.0 * self.top_speed / self.wheel_base
@@ -334,6 +350,7 @@ impl Profile {
             wheel_radius: None,
             top_speed: 900.0,
             wheel_acceleration: 2500.0,
+            wheel_braking: None,
             cruise_speed: 900.0,
             mass: 0.68,
             traction: 0.8,
@@ -347,7 +364,10 @@ impl Profile {
             wheel_base: 75.0,
             wheel_radius: Some(20.0),
             top_speed: 1500.0,
-            wheel_acceleration: 5000.0,
+            // Measured in FIRASim (docs/vss.md): the speed rises about 20 mm/s a 16 ms
+            // step whatever the wheel command, and falls about 7 m/s^2 when braking.
+            wheel_acceleration: 1250.0,
+            wheel_braking: Some(7000.0),
             // The speed the team was measured at in VSS (docs/vss.md).
             cruise_speed: 900.0,
             mass: 1.0,
@@ -364,6 +384,7 @@ impl Profile {
             wheel_radius: None,
             top_speed: 2000.0,
             wheel_acceleration: 3000.0,
+            wheel_braking: None,
             cruise_speed: 2000.0,
             mass: 2.5,
             traction: 0.8,
@@ -607,6 +628,22 @@ mod tests {
         assert!(err
             .to_string()
             .contains("robocup97, ssl-b, ssl-a, vss-3v3, vss-5v5"));
+    }
+
+    #[test]
+    fn a_wheel_speeds_up_by_the_acceleration_and_slows_by_the_braking() {
+        let vss = FieldProfile::Vss3v3.profile().robot;
+        let dt = 0.016;
+        // FIRASim's 20 mm/s a step up; braking about 7 m/s^2 (112 mm/s a step).
+        assert!((vss.ramp_wheel(0.0, 900.0, dt) - 20.0).abs() < 1e-9);
+        assert!((vss.ramp_wheel(900.0, 0.0, dt) - 788.0).abs() < 1e-9);
+        // Reversing is not braking: from +100 towards -900 at the acceleration.
+        assert!((vss.ramp_wheel(100.0, -900.0, dt) - 80.0).abs() < 1e-9);
+        // Without a braking figure both ways are the acceleration; never past the target.
+        let ssl = FieldProfile::SslB.profile().robot;
+        assert_eq!(ssl.wheel_braking, None);
+        assert!((ssl.ramp_wheel(900.0, 0.0, dt) - 852.0).abs() < 1e-9);
+        assert_eq!(ssl.ramp_wheel(10.0, 0.0, dt), 0.0);
     }
 
     #[test]

@@ -76,9 +76,10 @@ impl Drive {
         inertia: f64,
     ) -> DriveImpulse {
         let (tl, tr) = self.targets(model, now);
-        let max_dv = model.wheel_acceleration * dt;
-        let ramp = |current: f64, target: f64| current + (target - current).clamp(-max_dv, max_dv);
-        self.wheels = (ramp(self.wheels.0, tl), ramp(self.wheels.1, tr));
+        self.wheels = (
+            model.ramp_wheel(self.wheels.0, tl, dt),
+            model.ramp_wheel(self.wheels.1, tr, dt),
+        );
         // The calibration error never lets a wheel beat the motors' top speed.
         let top = model.top_speed;
         let left = (self.wheels.0 * self.gains.0).clamp(-top, top) / 1000.0;

@@ -18,7 +18,6 @@ use crate::ablation::{Ablations, Idea};
 use crate::evaluation::{best_kick, kick_options, Kick};
 use crate::formation::{LockerRoom, PositionClass, Tactics};
 use crate::goalkeeper::goalkeeper_target;
-use crate::kicker::KickerConfig;
 use crate::modes::{Mode, Modes};
 use crate::roles::Roles;
 use crate::{Brain, KickOption, KickThought, Team, TeamEvent, Thought};
@@ -538,6 +537,21 @@ impl CmunitedBrain {
 
     fn goalkeeper(&mut self, me: &RobotEstimate, pose: &Pose, ball: &BallEstimate) -> RobotCommand {
         let seen = self.ball_for_skills(ball);
+        if self.model.kick_speed.is_some()
+            && crate::goalkeeper::keeper_clears(
+                &seen,
+                &self.field,
+                -1.0,
+                &self.agreement.goalkeeper,
+            )
+        {
+            // Through the ball, upfield of the keeper: its kicker fires the clearance.
+            self.thought.mode = Some("clearing".into());
+            let away = (seen.position - pose.position)
+                .try_normalize(1e-9)
+                .unwrap_or(Vec2::new(1.0, 0.0));
+            return self.drive(me, pose, seen.position + away * 200.0, None, &[], false);
+        }
         let target = goalkeeper_target(&seen, &self.field, -1.0, &self.agreement.goalkeeper);
         // Parallel to the goal line: the long frame across the goal.
         self.drive(
@@ -592,6 +606,10 @@ impl CmunitedBrain {
                 .unwrap_or(goal),
             _ => self.shot_target(ball.position),
         };
+        if let Some(through) = self.contest(world, pose, ball) {
+            self.thought.contesting = true;
+            return self.drive(me, pose, through, None, &[], false);
+        }
         let seen = self.ball_for_skills(ball);
         let action = handle_ball(
             pose,
@@ -614,6 +632,19 @@ impl CmunitedBrain {
             }
             _ => command,
         }
+    }
+
+    /// Where to drive straight through a ball that opponents crowd (`contest_radius`),
+    /// when it lies upfield; `None` to play the ball-handling skills.
+    fn contest(&self, world: &WorldModel, pose: &Pose, ball: &BallEstimate) -> Option<Vec2> {
+        let radius = self.tactics().contest_radius;
+        let crowded = world
+            .opponents
+            .iter()
+            .any(|o| (o.position - ball.position).norm() < radius);
+        let to_ball = (ball.position - pose.position).try_normalize(1e-9)?;
+        let upfield = to_ball.y.atan2(to_ball.x).abs() <= self.tactics().contest_within;
+        (radius > 0.0 && crowded && upfield).then(|| ball.position + to_ball * 200.0)
     }
 
     fn auxiliary(
@@ -641,8 +672,8 @@ impl CmunitedBrain {
         self.drive(me, pose, point, None, obstacles, true)
     }
 
-    /// True when this robot supports the active one (`support_team_size`): it is the
-    /// inactive field robot nearest the ball.
+    /// True when this robot supports the active one (`support_team_size`): it is among
+    /// the `support_count` inactive field robots nearest the ball.
     fn supports(&self, world: &WorldModel, ball: &BallEstimate, plan: &Plan) -> bool {
         let size = self.tactics().support_team_size;
         if size == 0 || self.roles.positions.len() < size {
@@ -652,16 +683,41 @@ impl CmunitedBrain {
             self.class(n) != Some(PositionClass::Goalkeeper)
                 && plan.modes.get(n).copied().unwrap_or(Mode::Inactive) == Mode::Inactive
         };
-        let nearest = world
+        let mut candidates: Vec<&RobotEstimate> = world
             .ours
             .iter()
             .filter(|r| candidate(r.id.number as usize))
-            .min_by(|a, b| {
-                let da = (a.position - ball.position).norm();
-                let db = (b.position - ball.position).norm();
-                da.total_cmp(&db)
-            });
-        nearest.is_some_and(|r| r.id.number as usize == self.number)
+            .collect();
+        candidates.sort_by(|a, b| {
+            let da = (a.position - ball.position).norm();
+            let db = (b.position - ball.position).norm();
+            da.total_cmp(&db)
+        });
+        candidates
+            .iter()
+            .take(self.tactics().support_count)
+            .any(|r| r.id.number as usize == self.number)
+    }
+
+    /// Stands `distance` from the ball on its line to the own goal, facing the ball.
+    fn screen(
+        &mut self,
+        me: &RobotEstimate,
+        pose: &Pose,
+        ball: &BallEstimate,
+        distance: f64,
+        obstacles: &[Obstacle],
+    ) -> RobotCommand {
+        let goal = Vec2::new(-self.field.half_length(), 0.0);
+        let seen = self.ball_for_skills(ball);
+        let ball_at = seen.position + seen.velocity * self.agreement.ball_handling.lead_time;
+        let towards_goal = (goal - ball_at)
+            .try_normalize(1e-9)
+            .unwrap_or(Vec2::new(-1.0, 0.0));
+        let reach = (goal - ball_at).norm();
+        let spot = ball_at + towards_goal * distance.min(0.8 * reach);
+        let face = (ball_at - spot).y.atan2((ball_at - spot).x);
+        self.drive(me, pose, spot, Some(face), obstacles, true)
     }
 
     fn inactive(
@@ -784,7 +840,12 @@ impl Brain for CmunitedBrain {
             }
             Mode::Inactive if self.supports(&world, &ball, &plan) => {
                 self.thought.mode = Some("supporting".into());
-                self.active(&world, &me, &pose, &ball, None, &obstacles)
+                let screen = self.tactics().support_screen;
+                if screen > 0.0 {
+                    self.screen(&me, &pose, &ball, screen, &obstacles)
+                } else {
+                    self.active(&world, &me, &pose, &ball, None, &obstacles)
+                }
             }
             Mode::Inactive => self.inactive(&me, &pose, &ball, &obstacles),
         }
@@ -803,7 +864,7 @@ impl Brain for CmunitedBrain {
         // The thought in field coordinates, as the world model's.
         let thought = Brain::thought(self);
         let number = u8::try_from(self.number).ok()?;
-        crate::kicker::kick_speed(world, number, thought.as_ref(), &KickerConfig::default())
+        crate::kicker::kick_speed(world, number, thought.as_ref(), &self.agreement.kicker)
     }
 }
 
@@ -1067,12 +1128,29 @@ mod tests {
             .iter()
             .filter(|m| m.as_deref() == Some("supporting"))
             .count();
-        assert_eq!(supporting, 1, "{modes:?}");
+        assert_eq!(supporting, agreement.tactics.support_count, "{modes:?}");
         assert_ne!(
             modes[0].as_deref(),
             Some("supporting"),
             "the goalkeeper stays"
         );
+        // Two supporters: robot 5 and the next nearest, robot 3; each screening the ball
+        // 400 mm on its goal side instead of going for it.
+        let mut two = agreement.clone();
+        two.tactics.support_count = 2;
+        two.tactics.support_screen = 400.0;
+        two.ball_handling.lead_time = 0.0;
+        for n in [3, 5] {
+            let mut brain = CmunitedBrain::new(n, two.clone(), Ablations::NONE, &profile);
+            brain.decide(&model);
+            let thought = brain.thought().unwrap_or_default();
+            assert_eq!(thought.mode.as_deref(), Some("supporting"), "robot {n}");
+            let spot = thought.target.unwrap_or_default();
+            assert!(
+                (spot - Vec2::new(800.0, 0.0)).norm() < 1e-6,
+                "robot {n}: {spot:?}"
+            );
+        }
         // Five a side (the paper's team) has no supporter.
         let five = FieldProfile::Robocup97.profile();
         let model = world(
@@ -1088,6 +1166,54 @@ mod tests {
                 Some("supporting")
             );
         }
+    }
+
+    #[test]
+    fn with_an_opponent_at_the_ball_the_active_robot_drives_straight_through_it() {
+        let profile = FieldProfile::Robocup97.profile();
+        let mut agreement = LockerRoom::cmunited97();
+        agreement.tactics.contest_radius = 300.0;
+        // Robot 2 at (-150, 0), the ball 200 mm ahead and 100 mm to its left: upfield.
+        let ball = Vec2::new(50.0, 100.0);
+        let mut model = world(ball, &LINEUP, tracking::Situation::default());
+        let decide = |model: &WorldModel, agreement: &LockerRoom| {
+            let mut brain = CmunitedBrain::new(2, agreement.clone(), Ablations::NONE, &profile);
+            brain.decide(model);
+            brain.thought().unwrap_or_default()
+        };
+        // Nobody near the ball: the skills line the kick up.
+        assert!(!decide(&model, &agreement).contesting);
+        model.opponents.push(RobotEstimate {
+            id: field::RobotId::new(field::TeamColor::Yellow, 1),
+            position: ball + Vec2::new(150.0, 0.0),
+            heading: Some(std::f64::consts::PI),
+            velocity: Vec2::zeros(),
+            confidence: 1.0,
+        });
+        let thought = decide(&model, &agreement);
+        assert_eq!(thought.mode.as_deref(), Some("active"));
+        assert!(thought.contesting);
+        let me = LINEUP[2];
+        let through = ball + (ball - me).normalize() * 200.0;
+        let target = thought.target.unwrap_or_default();
+        assert!((target - through).norm() < 1e-6, "{target:?}");
+        // Off by default, and never for a ball behind it.
+        assert!(!decide(&model, &LockerRoom::cmunited97()).contesting);
+        let brain = CmunitedBrain::new(2, agreement, Ablations::NONE, &profile);
+        let pose = Pose {
+            position: me,
+            heading: 0.0,
+        };
+        let Some(seen) = model.ball else {
+            panic!("the test's world has a ball");
+        };
+        assert!(brain.contest(&model, &pose, &seen).is_some());
+        let behind = BallEstimate {
+            position: me + Vec2::new(-200.0, 50.0),
+            ..seen
+        };
+        model.opponents[0].position = behind.position + Vec2::new(-150.0, 0.0);
+        assert_eq!(brain.contest(&model, &pose, &behind), None);
     }
 
     fn test_brain(profile: &Profile) -> CmunitedBrain {

@@ -15,6 +15,7 @@
 
 use crate::evaluation::EvaluationParams;
 use crate::goalkeeper::GoalkeeperParams;
+use crate::kicker::KickerConfig;
 use field::Vec2;
 use serde::{Deserialize, Serialize};
 use skills::{AvoidanceParams, BallHandlingParams};
@@ -121,6 +122,19 @@ pub struct Tactics {
     /// the ball after the active one goes for it too, as a supporter: on a large field
     /// one robot alone loses the ball to a crowd (0: never).
     pub support_team_size: usize,
+    /// How many supporters: the inactive field robots nearest the ball, this many.
+    pub support_count: usize,
+    /// With an opponent this near the ball, the active robot (and a supporter) does not
+    /// go round to line up its kick: if the ball lies upfield of it within
+    /// `contest_within`, it drives straight through the ball (and a kicker fires its
+    /// clearance), mm (0: never). Going round a ball inside a crowd never gets there.
+    pub contest_radius: f64,
+    /// How far off straight upfield the ball may lie for a contest, rad.
+    pub contest_within: f64,
+    /// Instead of going for the ball, the supporter screens it: it stands this far from
+    /// the ball on the line from the ball to the own goal, so that an opponent dribbling
+    /// at the goal runs into it, mm (0: it goes for the ball).
+    pub support_screen: f64,
     /// A robot of ours held with less confidence than this stops (the tracker's
     /// confidence falls by 0.8 a frame unseen: 0.1 is 11 frames). Lost in a blackout, a
     /// robot driving on a stale pose goes anywhere and is harder to find again.
@@ -149,6 +163,10 @@ impl Default for Tactics {
             tackle_sideways: 1000.0,
             tackle_reach: 40.0,
             support_team_size: 6,
+            support_count: 1,
+            contest_radius: 0.0,
+            contest_within: 1.0,
+            support_screen: 0.0,
             stop_below_confidence: 0.1,
         }
     }
@@ -213,16 +231,30 @@ pub struct LockerRoom {
     pub ball_handling: BallHandlingParams,
     #[serde(default)]
     pub avoidance: AvoidanceParams,
+    /// When the active robot kicks, for robots with a kicker (the SSL fields).
+    #[serde(default)]
+    pub kicker: KickerConfig,
     /// Formations for teams of other sizes, keyed by the number of robots a side.
     #[serde(default)]
     pub sizes: BTreeMap<String, Squad>,
 }
 
-/// The formations of one team size: the same names as the top-level ones.
+/// The formations of one team size: the same names as the top-level ones. A size may
+/// also bring its own tactics, goalkeeper, ball handling and kicker (a large field plays
+/// differently): each table given replaces the top-level one whole, its absent keys
+/// taking the code's defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Squad {
     pub formations: BTreeMap<String, Formation>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tactics: Option<Tactics>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goalkeeper: Option<GoalkeeperParams>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ball_handling: Option<BallHandlingParams>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kicker: Option<KickerConfig>,
 }
 
 /// A locker-room file that cannot be used: the key and the reason.
@@ -384,6 +416,10 @@ impl LockerRoom {
         let squad = self.sizes.get(&robots.to_string())?;
         Some(LockerRoom {
             formations: squad.formations.clone(),
+            tactics: squad.tactics.unwrap_or(self.tactics),
+            goalkeeper: squad.goalkeeper.unwrap_or(self.goalkeeper),
+            ball_handling: squad.ball_handling.unwrap_or(self.ball_handling),
+            kicker: squad.kicker.unwrap_or(self.kicker),
             ..self.clone()
         })
     }
@@ -529,6 +565,38 @@ mod tests {
         let odd = CMUNITED97.replace("[sizes.3.", "[sizes.three.");
         let e = LockerRoom::parse(&odd, 5).unwrap_err();
         assert_eq!(e.key, "sizes.three");
+    }
+
+    #[test]
+    fn a_size_may_bring_its_own_tactics_goalkeeper_ball_handling_and_kicker() {
+        let mut a = LockerRoom::cmunited97();
+        let Some(six) = a.sizes.get_mut("6") else {
+            panic!("no six-a-side section");
+        };
+        six.tactics = Some(Tactics {
+            support_count: 3,
+            ..Tactics::default()
+        });
+        six.kicker = Some(KickerConfig {
+            advance_within: 0.7,
+            ..KickerConfig::default()
+        });
+        let Some(played) = a.for_team(6) else {
+            panic!("no six-a-side agreement");
+        };
+        assert_eq!(played.tactics.support_count, 3);
+        assert_eq!(played.kicker.advance_within, 0.7);
+        // A size without tables keeps the top level's.
+        let Some(eleven) = a.for_team(11) else {
+            panic!("no eleven-a-side agreement");
+        };
+        assert_eq!(eleven.tactics, a.tactics);
+        assert_eq!(eleven.kicker, a.kicker);
+        assert_eq!(eleven.goalkeeper, a.goalkeeper);
+        // The tables are checked like the top level's.
+        let bad = CMUNITED97.replace("[sizes.6.kicker]", "[sizes.6.kicker]\nkick_hard = 1.0");
+        let e = LockerRoom::parse(&bad, 5).unwrap_err();
+        assert!(e.reason.contains("kick_hard"), "{e}");
     }
 
     #[test]

@@ -11,11 +11,13 @@
 
 use crate::Thought;
 use field::Vec2;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
 use tracking::WorldModel;
 
-/// When and how hard to kick.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// When and how hard to kick (the agreement's `[kicker]` table).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct KickerConfig {
     /// A shot's ball speed, mm/s (the SSL rules allow 6500).
     pub shot_speed: f64,
@@ -38,6 +40,15 @@ pub struct KickerConfig {
     pub clear_within: Option<f64>,
     /// A clearance's ball speed, mm/s.
     pub clear_speed: f64,
+    /// Anywhere on the field: the heading within this angle of the direction to the
+    /// opponents' goal, and no opponent within `advance_clear` of the first stretch of the
+    /// ball's path: knock the ball on towards the goal at `clear_speed`, rad; 0 never.
+    pub advance_within: f64,
+    /// How far along the heading the path must be free of opponents for an advance, mm ...
+    pub advance_clear: f64,
+    /// ... and how far to each side of it: an opponent's centre nearer than this is in the
+    /// way, mm (an SSL robot's radius and the ball's, and a margin).
+    pub advance_corridor: f64,
 }
 
 impl Default for KickerConfig {
@@ -51,6 +62,9 @@ impl Default for KickerConfig {
             goal_margin: 100.0,
             clear_within: Some(1.0),
             clear_speed: 4000.0,
+            advance_within: 0.0,
+            advance_clear: 600.0,
+            advance_corridor: 150.0,
         }
     }
 }
@@ -63,10 +77,10 @@ pub fn kick_speed(
     config: &KickerConfig,
 ) -> Option<f64> {
     let thought = thought?;
-    if thought.mode.as_deref() != Some("active") {
+    // The active robot, and a goalkeeper going out to clear (it has no chosen aim).
+    if !matches!(thought.mode.as_deref(), Some("active" | "clearing")) {
         return None;
     }
-    let chosen = thought.kick.as_ref()?.chosen;
     let me = model.robot(number)?;
     let heading = me.heading?;
     let ball = model.ball?;
@@ -79,8 +93,14 @@ pub fn kick_speed(
     if faces_goal_mouth(model, ball.position, heading, config.goal_margin) {
         return Some(config.shot_speed);
     }
-    let to_aim = chosen.aim - ball.position;
-    if to_aim.norm() >= 1.0 {
+    if thought.mode.as_deref() == Some("clearing") {
+        // The keeper clears any way but back past its own goal mouth: a keeper pushed
+        // along its line in a crowd seldom faces upfield.
+        return (!towards_own_goal(model, ball.position, heading)).then_some(config.clear_speed);
+    }
+    let chosen = thought.kick.as_ref().map(|k| k.chosen);
+    if let Some(chosen) = chosen.filter(|c| (c.aim - ball.position).norm() >= 1.0) {
+        let to_aim = chosen.aim - ball.position;
         let off = angle_between(to_aim.y.atan2(to_aim.x), heading);
         let tolerance = config
             .aim_tolerance
@@ -94,12 +114,39 @@ pub fn kick_speed(
     }
     let upfield = if model.attack_sign >= 0.0 { 0.0 } else { PI };
     let own_half = ball.position.x * model.attack_sign < 0.0;
-    match config.clear_within {
-        Some(within) if own_half && angle_between(upfield, heading).abs() <= within => {
-            Some(config.clear_speed)
+    if let Some(within) = config.clear_within {
+        if own_half && angle_between(upfield, heading).abs() <= within {
+            return Some(config.clear_speed);
         }
-        _ => None,
     }
+    let to_goal = model.opponent_goal() - ball.position;
+    let advance = angle_between(to_goal.y.atan2(to_goal.x), heading).abs() < config.advance_within
+        && path_is_free(model, ball.position, facing, config);
+    advance.then_some(config.clear_speed)
+}
+
+/// True when no opponent stands in the corridor of the ball's path from `from` along
+/// `direction` (a unit vector) that an advance needs free.
+fn path_is_free(model: &WorldModel, from: Vec2, direction: Vec2, config: &KickerConfig) -> bool {
+    model.opponents.iter().all(|o| {
+        let rel = o.position - from;
+        let along = rel.dot(&direction);
+        let across = (rel - direction * along).norm();
+        along < 0.0 || along > config.advance_clear || across > config.advance_corridor
+    })
+}
+
+/// True when a ball kicked from `ball` along `heading` goes back towards the own goal:
+/// it heads back and its line crosses the own goal line within a goal's width of the
+/// centre (twice the mouth).
+fn towards_own_goal(model: &WorldModel, ball: Vec2, heading: f64) -> bool {
+    let back = -model.attack_sign;
+    if heading.cos() * back <= 0.0 {
+        return false;
+    }
+    let line_x = back * model.field.half_length();
+    let y = ball.y + heading.tan() * (line_x - ball.x);
+    y.abs() <= model.field.goal_width
 }
 
 /// `a - b`, normalised to (-pi, pi].
@@ -126,7 +173,7 @@ mod tests {
     use super::*;
     use crate::{KickOption, KickThought};
     use field::{BallState, FieldProfile, Pose, RobotFrame, RobotId, RobotState, TeamColor};
-    use std::f64::consts::FRAC_PI_4;
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
     fn model(heading: f64, ball: Vec2) -> WorldModel {
         model_at(Vec2::new(1000.0, 0.0), heading, ball)
@@ -251,5 +298,73 @@ mod tests {
         };
         let world = model_at(me, 0.5, me + Vec2::new(88.0, 48.0));
         assert_eq!(kick_speed(&world, 2, Some(&pass), &never), None);
+    }
+
+    #[test]
+    fn anywhere_facing_near_the_goal_with_a_free_path_it_knocks_the_ball_on() {
+        let config = KickerConfig {
+            advance_within: 0.8,
+            ..KickerConfig::default()
+        };
+        // In the opponents' half, wide of the goal: the heading 0.3 rad off the goal's
+        // direction, no shot (it misses the mouth) and no chosen aim faced.
+        let mut pass = thought("active", Some(4));
+        if let Some(kick) = pass.kick.as_mut() {
+            kick.chosen.aim = Vec2::new(1000.0, -2500.0);
+        }
+        let me = Vec2::new(1000.0, 2000.0);
+        let to_goal = Vec2::new(4500.0, 0.0) - me;
+        let heading = to_goal.y.atan2(to_goal.x) + 0.3;
+        let facing = Vec2::new(heading.cos(), heading.sin());
+        let mut world = model_at(me, heading, me + facing * 100.0);
+        assert_eq!(
+            kick_speed(&world, 2, Some(&pass), &config),
+            Some(config.clear_speed)
+        );
+        // Off by default.
+        assert_eq!(
+            kick_speed(&world, 2, Some(&pass), &KickerConfig::default()),
+            None
+        );
+        // An opponent 400 mm down the path is in the way.
+        world.opponents.push(tracking::RobotEstimate {
+            id: RobotId::new(TeamColor::Yellow, 1),
+            position: me + facing * 500.0,
+            heading: Some(0.0),
+            velocity: Vec2::zeros(),
+            confidence: 1.0,
+        });
+        assert_eq!(kick_speed(&world, 2, Some(&pass), &config), None);
+    }
+
+    #[test]
+    fn a_goalkeeper_going_out_to_clear_kicks_without_a_chosen_aim() {
+        let config = KickerConfig::default();
+        let clearing = Thought {
+            mode: Some("clearing".into()),
+            ..Thought::default()
+        };
+        let me = Vec2::new(-4200.0, 300.0);
+        let world = model_at(me, 0.3, me + Vec2::new(95.0, 30.0));
+        assert_eq!(
+            kick_speed(&world, 2, Some(&clearing), &config),
+            Some(config.clear_speed)
+        );
+        // Pushed along its goal line, facing along it away from the mouth, it clears too.
+        let world = model_at(me, FRAC_PI_2, me + Vec2::new(0.0, 95.0));
+        assert_eq!(
+            kick_speed(&world, 2, Some(&clearing), &config),
+            Some(config.clear_speed)
+        );
+        // Facing its own goal it does not.
+        let world = model_at(me, 2.8, me + Vec2::new(-95.0, 30.0));
+        assert_eq!(kick_speed(&world, 2, Some(&clearing), &config), None);
+        // A keeper standing in its goal never kicks.
+        let keeping = Thought {
+            mode: Some("goalkeeper".into()),
+            ..Thought::default()
+        };
+        let world = model_at(me, 0.3, me + Vec2::new(95.0, 30.0));
+        assert_eq!(kick_speed(&world, 2, Some(&keeping), &config), None);
     }
 }

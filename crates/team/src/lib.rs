@@ -86,6 +86,9 @@ pub struct Thought {
     /// It is backing out of a jam (unsticking).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub unsticking: bool,
+    /// It drives straight through a ball that opponents crowd (`contest_radius`).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub contesting: bool,
     /// The active robot's kick: the chosen one and every alternative it weighed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kick: Option<KickThought>,

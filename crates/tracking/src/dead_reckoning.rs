@@ -101,13 +101,12 @@ pub fn carry_on(
     let steps = (span / STEP).ceil() as usize;
     let dt = if steps > 0 { span / steps as f64 } else { 0.0 };
     let top = model.top_speed;
-    let most = model.wheel_acceleration * dt;
     for k in 0..steps {
         let t = from + k as f64 * dt;
         let acting = sent.iter().rev().find(|s| s.acts_at <= t + 1e-9);
         if let Some(s) = acting {
             let (l, r) = s.command.wheel_speeds(model.wheel_base);
-            let toward = |w: f64, target: f64| w + (target.clamp(-top, top) - w).clamp(-most, most);
+            let toward = |w: f64, target: f64| model.ramp_wheel(w, target.clamp(-top, top), dt);
             wheels = (toward(wheels.0, l), toward(wheels.1, r));
         }
         let v = (wheels.0 + wheels.1) / 2.0;

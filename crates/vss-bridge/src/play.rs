@@ -415,9 +415,9 @@ mod tests {
         };
         // Deciding on the frame as it was, the robot is where the camera saw it; 100 ms
         // ahead, it is where the commands acting by then will have carried it (the
-        // first acts from 0.1 s: 0.1 s of the wheels' 3 m/s^2 is 15 mm).
+        // first acts from 0.1 s: 0.1 s of the wheels' 1.25 m/s^2 is 6 mm).
         assert!(ahead_after_a_forward_command(0.0).abs() < 1.0);
-        assert!(ahead_after_a_forward_command(0.1) > 8.0);
+        assert!(ahead_after_a_forward_command(0.1) > 3.0);
     }
 
     #[test]

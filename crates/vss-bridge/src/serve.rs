@@ -560,15 +560,16 @@ mod tests {
             game.step();
         }
         let (dead_at, alive_at) = (pose(&game, 1), pose(&game, 2));
-        // Commands again after its death: they never reach it.
+        // Commands again after its death: they never reach it. (Within 0.4 s, before
+        // robot 2, driving up behind it, pushes it.)
         blue_drives(&mut game, 20.0, 20.0);
-        for _ in 0..60 {
+        for _ in 0..25 {
             game.step();
         }
         let rolled = (pose(&game, 1) - dead_at).norm();
         let drove = (pose(&game, 2) - alive_at).norm();
-        assert!(rolled < 60.0, "the dead robot coasted {rolled} mm");
-        assert!(drove > 200.0, "the live one drove {drove} mm");
+        assert!(rolled < 30.0, "the dead robot coasted {rolled} mm");
+        assert!(drove > 120.0, "the live one drove {drove} mm");
         let counts = game.injector.as_ref().unwrap().counts();
         assert_eq!(counts.commands_to_dead, 1);
     }
