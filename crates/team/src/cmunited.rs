@@ -638,13 +638,14 @@ impl CmunitedBrain {
     /// when it lies upfield; `None` to play the ball-handling skills.
     fn contest(&self, world: &WorldModel, pose: &Pose, ball: &BallEstimate) -> Option<Vec2> {
         let radius = self.tactics().contest_radius;
-        let crowded = world
-            .opponents
-            .iter()
-            .any(|o| (o.position - ball.position).norm() < radius);
         let to_ball = (ball.position - pose.position).try_normalize(1e-9)?;
-        let upfield = to_ball.y.atan2(to_ball.x).abs() <= self.tactics().contest_within;
-        (radius > 0.0 && crowded && upfield).then(|| ball.position + to_ball * 200.0)
+        let contested = radius > 0.0
+            && to_ball.y.atan2(to_ball.x).abs() <= self.tactics().contest_within
+            && world
+                .opponents
+                .iter()
+                .any(|o| (o.position - ball.position).norm() < radius);
+        contested.then(|| ball.position + to_ball * 200.0)
     }
 
     fn auxiliary(

@@ -137,16 +137,20 @@ fn path_is_free(model: &WorldModel, from: Vec2, direction: Vec2, config: &Kicker
 }
 
 /// True when a ball kicked from `ball` along `heading` goes back towards the own goal:
-/// it heads back and its line crosses the own goal line within a goal's width of the
-/// centre (twice the mouth).
+/// its line crosses the own goal line within a goal's width of the centre (twice the
+/// mouth).
 fn towards_own_goal(model: &WorldModel, ball: Vec2, heading: f64) -> bool {
-    let back = -model.attack_sign;
-    if heading.cos() * back <= 0.0 {
-        return false;
-    }
-    let line_x = back * model.field.half_length();
-    let y = ball.y + heading.tan() * (line_x - ball.x);
-    y.abs() <= model.field.goal_width
+    line_crossing(model, ball, heading, -model.attack_sign)
+        .is_some_and(|y| y.abs() <= model.field.goal_width)
+}
+
+/// Where the line from `ball` along `heading` crosses the goal line at the end `sign`
+/// (+1 or -1 of x), `None` when it heads away from that end.
+fn line_crossing(model: &WorldModel, ball: Vec2, heading: f64, sign: f64) -> Option<f64> {
+    (heading.cos() * sign > 0.0).then(|| {
+        let line_x = sign * model.field.half_length();
+        ball.y + heading.tan() * (line_x - ball.x)
+    })
 }
 
 /// `a - b`, normalised to (-pi, pi].
@@ -158,14 +162,10 @@ fn angle_between(a: f64, b: f64) -> f64 {
 /// between its posts, `margin` inside them.
 fn faces_goal_mouth(model: &WorldModel, ball: Vec2, heading: f64, margin: f64) -> bool {
     let goal = model.opponent_goal();
-    let along = heading.cos() * model.attack_sign;
-    if along <= 0.0 {
-        return false;
-    }
-    let distance = (goal.x - ball.x).abs();
-    let y = ball.y + heading.tan() * (goal.x - ball.x);
     // A ball already past the goal line, or one beside the post kicked along it, is no shot.
-    distance > 0.0 && (y - goal.y).abs() <= model.field.goal_width / 2.0 - margin
+    (goal.x - ball.x).abs() > 0.0
+        && line_crossing(model, ball, heading, model.attack_sign)
+            .is_some_and(|y| (y - goal.y).abs() <= model.field.goal_width / 2.0 - margin)
 }
 
 #[cfg(test)]
