@@ -14,5 +14,7 @@ pub mod unstick;
 
 pub use ball_handling::{collect, handle_ball, intercept, BallAction, BallHandlingParams, Bodies};
 pub use obstacle_avoidance::{intermediate_target, AvoidanceParams, Avoider, Obstacle};
-pub use reactive_control::{go_to_point, go_to_pose, within_limits, ControlGains, SkillError};
+pub use reactive_control::{
+    go_to_point, go_to_pose, within_limits, ControlGains, ControlParams, SkillError,
+};
 pub use unstick::{Motion, UnstickParams, Unsticker};

@@ -17,6 +17,9 @@
 //!
 //! In the dead zone (`pi/4 <= |theta| <= 3pi/4`) the robot turns in place, towards the
 //! nearer end. Go-to-point adds a slow-down near the target and an arrival tolerance.
+//! The dead zone's edge is a parameter ([`ControlParams::dead_zone`], the paper's pi/4 by
+//! default): a robot that regains speed slowly (FIRASim's) loses less by turning on an
+//! arc than by stopping to turn.
 
 use field::{normalize_angle, Pose, RobotCommand, RobotModel, Vec2};
 use serde::{Deserialize, Serialize};
@@ -36,6 +39,9 @@ pub struct ControlGains {
     pub slow_radius: f64,
     /// Distance from the target at which it has arrived, mm.
     pub arrival_tolerance: f64,
+    /// Targets further off either end than this turn the robot in place, rad (the
+    /// paper's pi/4; at most pi/2).
+    pub dead_zone: f64,
 }
 
 impl Default for ControlGains {
@@ -46,6 +52,7 @@ impl Default for ControlGains {
             beta0: 6.0,
             slow_radius: 200.0,
             arrival_tolerance: 10.0,
+            dead_zone: FRAC_PI_4,
         }
     }
 }
@@ -65,11 +72,38 @@ impl ControlGains {
     }
 }
 
+/// The controller's choices that do not follow from the robot (the locker-room
+/// agreement's `[control]` table): every key optional, these are the defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ControlParams {
+    /// [`ControlGains::dead_zone`], rad.
+    pub dead_zone: f64,
+}
+
+impl Default for ControlParams {
+    fn default() -> Self {
+        ControlParams {
+            dead_zone: FRAC_PI_4,
+        }
+    }
+}
+
+impl ControlParams {
+    /// The gains for `model` ([`ControlGains::for_robot`]) with these choices.
+    pub fn gains_for(&self, model: &RobotModel) -> ControlGains {
+        ControlGains {
+            dead_zone: self.dead_zone.clamp(0.0, PI / 2.0),
+            ..ControlGains::for_robot(model)
+        }
+    }
+}
+
 /// The paper's control law for a target at angle `theta` from the heading:
 /// (translational, rotational) velocity.
 pub fn reactive_velocity(theta: f64, gains: &ControlGains) -> (f64, f64) {
     let theta = normalize_angle(theta);
-    if theta.abs() < FRAC_PI_4 || theta.abs() > 3.0 * FRAC_PI_4 {
+    if theta.abs() < gains.dead_zone || theta.abs() > PI - gains.dead_zone {
         let c = theta.cos();
         (gains.alpha * c, gains.beta * theta.sin() * c.signum())
     } else {
@@ -192,6 +226,29 @@ mod tests {
         assert!(w < 0.0);
         let (v, w) = reactive_velocity(-(PI - 0.1), &g);
         assert!(v < 0.0 && w > 0.0);
+    }
+
+    #[test]
+    fn a_wider_dead_zone_edge_turns_on_an_arc_where_the_paper_turns_in_place() {
+        let model = field::FieldProfile::Vss3v3.profile().robot;
+        let paper = ControlParams::default().gains_for(&model);
+        let arcs = ControlParams { dead_zone: 1.1 }.gains_for(&model);
+        // 60 degrees off the front: in the paper's dead zone, not in the narrower one.
+        let theta = 60f64.to_radians();
+        let (v, omega) = reactive_velocity(theta, &paper);
+        assert_eq!(v, 0.0);
+        assert_eq!(omega, paper.beta0);
+        let (v, omega) = reactive_velocity(theta, &arcs);
+        assert!((v - arcs.alpha * theta.cos()).abs() < 1e-9, "{v}");
+        assert!(omega > 0.0);
+        // The same for the rear end, driving backwards.
+        let (v, _) = reactive_velocity(PI - theta, &arcs);
+        assert!(v < 0.0);
+        // The edge never passes pi/2, where both ends are as far.
+        assert_eq!(
+            ControlParams { dead_zone: 3.0 }.gains_for(&model).dead_zone,
+            PI / 2.0
+        );
     }
 
     #[test]

@@ -193,6 +193,7 @@ impl CmunitedBrain {
                 formation: String::new(),
                 positions: Vec::new(),
             });
+        let gains = agreement.control.gains_for(&profile.robot);
         CmunitedBrain {
             number,
             // One brain reports the team's decisions; all of them make the same ones.
@@ -202,7 +203,7 @@ impl CmunitedBrain {
             roles,
             modes: Modes::default(),
             unsticker: Unsticker::default(),
-            gains: ControlGains::for_robot(&profile.robot),
+            gains,
             model: profile.robot,
             field: profile.field,
             bodies: Bodies {

@@ -18,7 +18,7 @@ use crate::goalkeeper::GoalkeeperParams;
 use crate::kicker::KickerConfig;
 use field::Vec2;
 use serde::{Deserialize, Serialize};
-use skills::{AvoidanceParams, BallHandlingParams};
+use skills::{AvoidanceParams, BallHandlingParams, ControlParams};
 use std::collections::BTreeMap;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -231,6 +231,9 @@ pub struct LockerRoom {
     pub ball_handling: BallHandlingParams,
     #[serde(default)]
     pub avoidance: AvoidanceParams,
+    /// The reactive controller's choices (its dead zone).
+    #[serde(default)]
+    pub control: ControlParams,
     /// When the active robot kicks, for robots with a kicker (the SSL fields).
     #[serde(default)]
     pub kicker: KickerConfig,
@@ -240,7 +243,7 @@ pub struct LockerRoom {
 }
 
 /// The formations of one team size: the same names as the top-level ones. A size may
-/// also bring its own tactics, goalkeeper, ball handling and kicker (a large field plays
+/// also bring its own tactics, goalkeeper, ball handling, kicker and control (a large field plays
 /// differently): each table given replaces the top-level one whole, its absent keys
 /// taking the code's defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -255,6 +258,8 @@ pub struct Squad {
     pub ball_handling: Option<BallHandlingParams>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kicker: Option<KickerConfig>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control: Option<ControlParams>,
 }
 
 /// A locker-room file that cannot be used: the key and the reason.
@@ -420,6 +425,7 @@ impl LockerRoom {
             goalkeeper: squad.goalkeeper.unwrap_or(self.goalkeeper),
             ball_handling: squad.ball_handling.unwrap_or(self.ball_handling),
             kicker: squad.kicker.unwrap_or(self.kicker),
+            control: squad.control.unwrap_or(self.control),
             ..self.clone()
         })
     }
@@ -568,7 +574,7 @@ mod tests {
     }
 
     #[test]
-    fn a_size_may_bring_its_own_tactics_goalkeeper_ball_handling_and_kicker() {
+    fn a_size_may_bring_its_own_tactics_goalkeeper_ball_handling_kicker_and_control() {
         let mut a = LockerRoom::cmunited97();
         let Some(six) = a.sizes.get_mut("6") else {
             panic!("no six-a-side section");
@@ -593,6 +599,13 @@ mod tests {
         assert_eq!(eleven.tactics, a.tactics);
         assert_eq!(eleven.kicker, a.kicker);
         assert_eq!(eleven.goalkeeper, a.goalkeeper);
+        assert_eq!(eleven.control, a.control);
+        // Three a side turns on wider arcs than the paper's pi/4 (FIRASim's slow robot).
+        assert_eq!(a.control, ControlParams::default());
+        let Some(three) = a.for_team(3) else {
+            panic!("no three-a-side agreement");
+        };
+        assert!(three.control.dead_zone > a.control.dead_zone);
         // The tables are checked like the top level's.
         let bad = CMUNITED97.replace("[sizes.6.kicker]", "[sizes.6.kicker]\nkick_hard = 1.0");
         let e = LockerRoom::parse(&bad, 5).unwrap_err();

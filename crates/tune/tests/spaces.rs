@@ -4,16 +4,25 @@
 use team::LockerRoom;
 use tune::SearchSpace;
 
+const SPACES: [(&str, &str); 3] = [
+    ("cmunited97", include_str!("../spaces/cmunited97.toml")),
+    ("ssl-b", include_str!("../spaces/ssl-b.toml")),
+    ("vss-3v3", include_str!("../spaces/vss-3v3.toml")),
+];
+
 #[test]
-fn the_shipped_space_fits_the_shipped_agreement_at_every_corner() {
-    let text = include_str!("../spaces/cmunited97.toml");
+fn the_shipped_spaces_fit_the_shipped_agreement_at_every_corner() {
     let base = LockerRoom::cmunited97();
-    let space = SearchSpace::parse(text, &base).unwrap();
-    assert!(space.len() >= 10);
-    for corner in [0.0, 1.0] {
-        let values = space.from_unit(&vec![corner; space.len()]);
-        let agreement = space.agreement(&base, &values).unwrap();
-        assert_eq!(space.values_of(&agreement).unwrap(), values);
-        assert_ne!(agreement, base);
+    for (name, text) in SPACES {
+        let space = SearchSpace::parse(text, &base).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(space.len() >= 10, "{name}");
+        for corner in [0.0, 1.0] {
+            let values = space.from_unit(&vec![corner; space.len()]);
+            let agreement = space
+                .agreement(&base, &values)
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(space.values_of(&agreement).unwrap(), values, "{name}");
+            assert_ne!(agreement, base, "{name}");
+        }
     }
 }
