@@ -28,6 +28,10 @@ use skills::{
 };
 use tracking::{BallEstimate, Restart, RobotEstimate, WorldModel};
 
+/// How far past the ball a robot aims when it drives straight through it (contesting a
+/// crowded ball, the goalkeeper clearing), mm.
+const THROUGH_BALL: f64 = 200.0;
+
 /// The CMUnited-97 team: an agreement and the ideas switched off.
 pub struct Cmunited {
     agreement: LockerRoom,
@@ -551,7 +555,14 @@ impl CmunitedBrain {
             let away = (seen.position - pose.position)
                 .try_normalize(1e-9)
                 .unwrap_or(Vec2::new(1.0, 0.0));
-            return self.drive(me, pose, seen.position + away * 200.0, None, &[], false);
+            return self.drive(
+                me,
+                pose,
+                seen.position + away * THROUGH_BALL,
+                None,
+                &[],
+                false,
+            );
         }
         let target = goalkeeper_target(&seen, &self.field, -1.0, &self.agreement.goalkeeper);
         // Parallel to the goal line: the long frame across the goal.
@@ -646,7 +657,7 @@ impl CmunitedBrain {
                 .opponents
                 .iter()
                 .any(|o| (o.position - ball.position).norm() < radius);
-        contested.then(|| ball.position + to_ball * 200.0)
+        contested.then(|| ball.position + to_ball * THROUGH_BALL)
     }
 
     fn auxiliary(

@@ -243,9 +243,9 @@ pub struct LockerRoom {
 }
 
 /// The formations of one team size: the same names as the top-level ones. A size may
-/// also bring its own tactics, goalkeeper, ball handling, kicker and control (a large field plays
-/// differently): each table given replaces the top-level one whole, its absent keys
-/// taking the code's defaults.
+/// also bring its own tactics, goalkeeper, ball handling, kicker and control (a large
+/// field plays differently): each table given replaces the top-level one whole, its
+/// absent keys taking the code's defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Squad {
@@ -310,7 +310,11 @@ impl LockerRoom {
             };
             // Every size has the formations the default and the switch rules name.
             self.check_formations(&squad.formations, n, &format!("{key}.formations"))?;
+            if let Some(control) = &squad.control {
+                check_control(control, &format!("{key}.control"))?;
+            }
         }
+        check_control(&self.control, "control")?;
         if !(self.evaluation.min_dist > 0.0 && self.evaluation.max_denominator > 0.0) {
             return err(
                 "evaluation".into(),
@@ -459,6 +463,17 @@ impl LockerRoom {
     }
 }
 
+/// Checks a `[control]` table; `section` names it in errors.
+fn check_control(control: &ControlParams, section: &str) -> Result<(), AgreementError> {
+    if (0.0..=std::f64::consts::FRAC_PI_2).contains(&control.dead_zone) {
+        return Ok(());
+    }
+    Err(AgreementError {
+        key: format!("{section}.dead_zone"),
+        reason: "must be between 0 and pi/2 (1.571) rad".into(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -600,13 +615,19 @@ mod tests {
         assert_eq!(eleven.kicker, a.kicker);
         assert_eq!(eleven.goalkeeper, a.goalkeeper);
         assert_eq!(eleven.control, a.control);
-        // Three a side turns on wider arcs than the paper's pi/4 (FIRASim's slow robot).
+        // A size's control table replaces the top level's.
         assert_eq!(a.control, ControlParams::default());
+        if let Some(three) = a.sizes.get_mut("3") {
+            three.control = Some(ControlParams { dead_zone: 1.1 });
+        }
         let Some(three) = a.for_team(3) else {
             panic!("no three-a-side agreement");
         };
-        assert!(three.control.dead_zone > a.control.dead_zone);
+        assert_eq!(three.control.dead_zone, 1.1);
         // The tables are checked like the top level's.
+        let wide = CMUNITED97.replace("[sizes.3.control]", "[sizes.3.control]\ndead_zone = 2.0");
+        let e = LockerRoom::parse(&wide, 5).unwrap_err();
+        assert_eq!(e.key, "sizes.3.control.dead_zone");
         let bad = CMUNITED97.replace("[sizes.6.kicker]", "[sizes.6.kicker]\nkick_hard = 1.0");
         let e = LockerRoom::parse(&bad, 5).unwrap_err();
         assert!(e.reason.contains("kick_hard"), "{e}");
