@@ -17,4 +17,4 @@ pub use obstacle_avoidance::{intermediate_target, AvoidanceParams, Avoider, Obst
 pub use reactive_control::{
     go_to_point, go_to_pose, within_limits, ControlGains, ControlParams, SkillError,
 };
-pub use unstick::{Motion, UnstickParams, Unsticker};
+pub use unstick::{Escape, Motion, UnstickParams, Unsticker};

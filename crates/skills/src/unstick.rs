@@ -1,11 +1,14 @@
 //! Unsticking (paper section 4.1): "when unable to move, our robots identify the source
 //! of the problem as the closest obstacle and unstick themselves by moving away. Once
 //! free, normal control resumes." A robot commanded to move that has not moved for a
-//! moment is stuck; it then drives away from the closest obstacle (a robot or a wall)
-//! for a short while.
+//! moment is stuck. It then drives straight away from the closest obstacle (a robot or a
+//! wall) for a short while, forwards or backwards along its own axis: a square robot
+//! pressed against others may be unable to turn (its corners hold it), and going to a
+//! point would start with a turn. An escape that got it nowhere is followed by one the
+//! other way.
 
 use crate::obstacle_avoidance::Obstacle;
-use field::{Field, Vec2};
+use field::{Field, Pose, RobotCommand, Vec2};
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -20,10 +23,12 @@ pub struct UnstickParams {
     pub still_distance: f64,
     /// ... for this long (s) is stuck.
     pub stuck_after: f64,
-    /// It then backs away for this long (s) ...
+    /// It then drives away for this long (s) ...
     pub escape_time: f64,
-    /// ... towards a point this far from the obstacle's direction (mm).
+    /// ... towards a point this far from the obstacle's direction (mm) ...
     pub escape_distance: f64,
+    /// ... at this speed (mm/s), straight.
+    pub escape_speed: f64,
 }
 
 impl Default for UnstickParams {
@@ -35,6 +40,7 @@ impl Default for UnstickParams {
             stuck_after: 0.3,
             escape_time: 0.6,
             escape_distance: 200.0,
+            escape_speed: 400.0,
         }
     }
 }
@@ -47,6 +53,41 @@ pub struct Motion {
     /// Its measured speed, mm/s.
     pub speed: f64,
     pub position: Vec2,
+    /// Its measured heading, rad.
+    pub heading: f64,
+}
+
+/// A way out of a jam: the point to escape towards, and which way along its own axis the
+/// robot drives there.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Escape {
+    pub towards: Vec2,
+    /// +1 forwards, -1 backwards.
+    pub direction: f64,
+}
+
+impl Escape {
+    /// Straight along the robot's axis: no turn, since a turn may be what is stuck.
+    pub fn command(&self, params: &UnstickParams) -> RobotCommand {
+        RobotCommand::Velocity {
+            v: self.direction * params.escape_speed,
+            omega: 0.0,
+        }
+    }
+}
+
+impl Motion {
+    /// A robot at `pose` moving at `velocity` (mm/s) after `command` (its wheels
+    /// `wheel_base` mm apart).
+    pub fn new(command: RobotCommand, wheel_base: f64, velocity: Vec2, pose: &Pose) -> Motion {
+        let (left, right) = command.wheel_speeds(wheel_base);
+        Motion {
+            commanded_speed: (left + right) / 2.0,
+            speed: velocity.norm(),
+            position: pose.position,
+            heading: pose.heading,
+        }
+    }
 }
 
 /// One robot's unsticking state: frozen into plain values, so it can be replayed.
@@ -54,13 +95,18 @@ pub struct Motion {
 pub struct Unsticker {
     /// Since when, and from where, the robot has been commanded but not moving.
     still_since: Option<(f64, Vec2)>,
-    /// Until when, and towards where, it is escaping.
-    escape: Option<(f64, Vec2)>,
+    /// Until when, and how, it is escaping.
+    escape: Option<(f64, Escape)>,
+    /// The last escape's direction: when it did not free the robot, or the way out lies
+    /// square to it, the next escape tries the other way.
+    last_direction: f64,
+    /// Where the last escape set off from.
+    escaped_from: Option<Vec2>,
 }
 
 impl Unsticker {
-    /// Given the time, the robot's motion, the obstacles and the field: the point to
-    /// escape to while the robot is unsticking, or `None` for normal control.
+    /// Given the time, the robot's motion, the obstacles and the field: the escape while
+    /// the robot is unsticking, or `None` for normal control.
     pub fn update(
         &mut self,
         t: f64,
@@ -68,31 +114,51 @@ impl Unsticker {
         obstacles: &[Obstacle],
         field: &Field,
         params: &UnstickParams,
-    ) -> Option<Vec2> {
+    ) -> Option<Escape> {
         let Motion {
             commanded_speed,
             speed,
             position: me,
+            heading,
         } = motion;
-        if let Some((until, towards)) = self.escape {
+        if let Some((until, escape)) = self.escape {
             if t < until {
-                return Some(towards);
+                return Some(escape);
             }
             self.escape = None;
             self.still_since = None;
         }
         let commanded = commanded_speed.abs() > params.commanded_speed;
         let (since, from) = *self.still_since.get_or_insert((t, me));
-        let still = speed < params.moving_speed || (me - from).norm() < params.still_distance;
-        if commanded && still {
-            if (me - from).norm() >= params.still_distance {
+        let moved = (me - from).norm() >= params.still_distance;
+        if commanded && (speed < params.moving_speed || !moved) {
+            if moved {
                 // Slow, but getting somewhere: start counting again from here.
                 self.still_since = Some((t, me));
             } else if t - since >= params.stuck_after {
                 let away = away_from_closest(me, obstacles, field);
-                let towards = me + away * params.escape_distance;
-                self.escape = Some((t + params.escape_time, towards));
-                return Some(towards);
+                let along = away.dot(&Vec2::new(heading.cos(), heading.sin()));
+                // Stuck again where the last escape set off: that way was blocked (or
+                // led back), try the other. Otherwise away from the closest obstacle, or
+                // the other way from last time when that lies square to the robot.
+                let again = self
+                    .escaped_from
+                    .is_some_and(|p| (me - p).norm() < 2.5 * params.still_distance);
+                let direction = if !again && along.abs() > 0.3 {
+                    along.signum()
+                } else if self.last_direction < 0.0 {
+                    1.0
+                } else {
+                    -1.0
+                };
+                self.last_direction = direction;
+                self.escaped_from = Some(me);
+                let escape = Escape {
+                    towards: me + away * params.escape_distance,
+                    direction,
+                };
+                self.escape = Some((t + params.escape_time, escape));
+                return Some(escape);
             }
         } else {
             self.still_since = Some((t, me));
@@ -133,92 +199,97 @@ mod tests {
     use super::*;
     use field::FieldProfile;
 
+    fn motion(commanded_speed: f64, speed: f64, position: Vec2) -> Motion {
+        Motion {
+            commanded_speed,
+            speed,
+            position,
+            heading: std::f64::consts::FRAC_PI_2,
+        }
+    }
+
     #[test]
     fn commanded_but_still_for_a_moment_means_backing_away_from_the_wall() {
         let f = FieldProfile::Robocup97.profile().field;
         let p = UnstickParams::default();
         let mut u = Unsticker::default();
+        // Facing the wall it is pressed against.
         let me = Vec2::new(0.0, f.half_width() - 62.0);
-        assert_eq!(
-            u.update(
-                0.0,
-                Motion {
-                    commanded_speed: 600.0,
-                    speed: 0.0,
-                    position: me
-                },
-                &[],
-                &f,
-                &p
-            ),
-            None
+        let pushing = motion(600.0, 0.0, me);
+        assert_eq!(u.update(0.0, pushing, &[], &f, &p), None);
+        assert_eq!(u.update(0.2, pushing, &[], &f, &p), None);
+        let escape = u.update(0.35, pushing, &[], &f, &p).expect("stuck");
+        assert!(
+            escape.towards.y < me.y - 100.0,
+            "away from the wall: {escape:?}"
         );
+        // Backwards, straight: away from the wall it faces.
+        assert_eq!(escape.direction, -1.0);
         assert_eq!(
-            u.update(
-                0.2,
-                Motion {
-                    commanded_speed: 600.0,
-                    speed: 0.0,
-                    position: me
-                },
-                &[],
-                &f,
-                &p
-            ),
-            None
+            escape.command(&p),
+            RobotCommand::Velocity {
+                v: -p.escape_speed,
+                omega: 0.0
+            }
         );
-        let escape = u
-            .update(
-                0.35,
-                Motion {
-                    commanded_speed: 600.0,
-                    speed: 0.0,
-                    position: me,
-                },
-                &[],
-                &f,
-                &p,
-            )
-            .expect("stuck");
-        assert!(escape.y < me.y - 100.0, "away from the wall: {escape:?}");
         // Escapes for a while, then normal control again.
         assert_eq!(
-            u.update(
-                0.5,
-                Motion {
-                    commanded_speed: 0.0,
-                    speed: 300.0,
-                    position: me
-                },
-                &[],
-                &f,
-                &p
-            ),
+            u.update(0.5, motion(0.0, 300.0, me), &[], &f, &p),
             Some(escape)
         );
-        assert_eq!(
-            u.update(
-                1.0,
-                Motion {
-                    commanded_speed: 0.0,
-                    speed: 300.0,
-                    position: me
-                },
-                &[],
-                &f,
-                &p
-            ),
-            None
-        );
+        assert_eq!(u.update(1.0, motion(0.0, 300.0, me), &[], &f, &p), None);
         // Moving normally is never stuck.
         for k in 0..10 {
             let t = 2.0 + 0.1 * k as f64;
-            let moving = Motion {
-                commanded_speed: 600.0,
-                speed: 500.0,
-                position: me + Vec2::new(50.0 * k as f64, -100.0),
-            };
+            let moving = motion(600.0, 500.0, me + Vec2::new(50.0 * k as f64, -100.0));
             assert_eq!(u.update(t, moving, &[], &f, &p), None, "{t}");
         }
+    }
+
+    #[test]
+    fn an_escape_that_gets_nowhere_is_followed_by_one_the_other_way() {
+        let f = FieldProfile::Vss3v3.profile().field;
+        let p = UnstickParams::default();
+        // Wedged between a robot ahead (+y, the way it faces) and one behind, pushing.
+        let me = Vec2::new(100.0, 0.0);
+        let others = [
+            Obstacle {
+                position: Vec2::new(100.0, 76.0),
+                radius: 53.0,
+            },
+            Obstacle {
+                position: Vec2::new(100.0, -80.0),
+                radius: 53.0,
+            },
+        ];
+        let wedged = motion(600.0, 0.0, me);
+        let mut u = Unsticker::default();
+        assert_eq!(u.update(0.0, wedged, &others, &f, &p), None);
+        let stuck = p.stuck_after + 0.05;
+        let first = u.update(stuck, wedged, &others, &f, &p).expect("stuck");
+        // Backwards, away from the one ahead, the closer.
+        assert_eq!(first.direction, -1.0);
+        // It got nowhere: stuck again on the spot, it drives forwards.
+        let done = stuck + p.escape_time + 0.05;
+        assert_eq!(u.update(done, wedged, &others, &f, &p), None);
+        let second = u
+            .update(done + stuck, wedged, &others, &f, &p)
+            .expect("stuck again");
+        assert_eq!(second.direction, 1.0);
+        assert_eq!(
+            second.command(&p),
+            RobotCommand::Velocity {
+                v: p.escape_speed,
+                omega: 0.0
+            }
+        );
+        // Free of the jam and stuck elsewhere later: away from the closest again.
+        let elsewhere = motion(600.0, 0.0, Vec2::new(400.0, 0.0));
+        let later = done + stuck + p.escape_time + 0.05;
+        assert_eq!(u.update(later, elsewhere, &[], &f, &p), None);
+        let third = u
+            .update(later + stuck, elsewhere, &[others[0]], &f, &p)
+            .expect("stuck elsewhere");
+        assert!(third.towards.x > 400.0, "{third:?}");
     }
 }

@@ -129,7 +129,8 @@ struct CmunitedBrain {
     field: Field,
     bodies: Bodies,
     scale: Vec2,
-    last_command_speed: f64,
+    /// The last command, for unsticking.
+    last_command: RobotCommand,
     /// The time of the frame being decided, s.
     now: f64,
     events: Vec<TeamEvent>,
@@ -216,7 +217,7 @@ impl CmunitedBrain {
                 ball_radius: profile.ball.radius(),
             },
             scale: field_scale(profile),
-            last_command_speed: 0.0,
+            last_command: RobotCommand::STOP,
             now: 0.0,
             events: Vec::new(),
             rules: profile.rules,
@@ -402,8 +403,9 @@ impl CmunitedBrain {
     }
 
     /// A set play for the stuck-ball restart: the referee will place a ball that has not
-    /// moved for the rule's time at the nearest free point on the centre line, so, a
-    /// little before, the field robot nearest to that point waits just behind it.
+    /// moved for the rule's time at the nearest free point on the centre line (or on
+    /// its quadrant's free-ball mark, VSS), so, a little before, the field robot nearest
+    /// to that point waits just behind it.
     fn restart_taker(&mut self, world: &WorldModel, ball: &BallEstimate) -> Option<(usize, Pose)> {
         if (ball.position - self.stuck.anchor).norm() > self.rules.stuck_ball_distance {
             self.stuck = StuckWatch {
@@ -418,12 +420,21 @@ impl CmunitedBrain {
         // Lined up behind the restart spot for a shot, so the first touch is the shot.
         let f = self.field;
         let r = self.bodies.ball_radius;
-        let spot = Vec2::new(
-            0.0,
-            ball.position
-                .y
-                .clamp(-f.half_width() + r, f.half_width() - r),
-        );
+        let spot = self
+            .rules
+            .stuck_ball_spot
+            .free_ball_mark(
+                f.half_length(),
+                f.half_width(),
+                ball.position.x,
+                ball.position.y,
+            )
+            .unwrap_or(Vec2::new(
+                0.0,
+                ball.position
+                    .y
+                    .clamp(-f.half_width() + r, f.half_width() - r),
+            ));
         let u = (self.shot_target(spot) - spot)
             .try_normalize(1e-9)
             .unwrap_or(Vec2::new(1.0, 0.0));
@@ -515,28 +526,21 @@ impl CmunitedBrain {
         .map(|c| within_limits(c, &self.model))
         .unwrap_or(RobotCommand::STOP);
         // Unsticking underneath everything.
-        let motion = skills::Motion {
-            commanded_speed: self.last_command_speed,
-            speed: me.velocity.norm(),
-            position: me.position,
-        };
-        let command = match self.unsticker.update(
-            self.now,
-            motion,
-            obstacles,
-            &self.field,
-            &skills::UnstickParams::default(),
-        ) {
-            Some(escape) => {
-                self.thought.unsticking = true;
-                go_to_point(pose, escape, &self.gains)
-                    .map(|c| within_limits(c, &self.model))
-                    .unwrap_or(RobotCommand::STOP)
-            }
-            None => command,
-        };
-        let (l, r) = command.wheel_speeds(self.model.wheel_base);
-        self.last_command_speed = (l + r) / 2.0;
+        let motion =
+            skills::Motion::new(self.last_command, self.model.wheel_base, me.velocity, pose);
+        let unstick = skills::UnstickParams::default();
+        let command =
+            match self
+                .unsticker
+                .update(self.now, motion, obstacles, &self.field, &unstick)
+            {
+                Some(escape) => {
+                    self.thought.unsticking = true;
+                    within_limits(escape.command(&unstick), &self.model)
+                }
+                None => command,
+            };
+        self.last_command = command;
         command
     }
 

@@ -470,25 +470,15 @@ pub fn unstick(trials: usize, seed: u64, gains: &ControlGains, latency: Latency)
             // The robot's own command pushes it into the obstacle ...
             let wanted =
                 go_to_point(&robot.pose, push_to, &gains).unwrap_or(field::RobotCommand::STOP);
-            let commanded = match wanted {
-                field::RobotCommand::Velocity { v, .. } => v,
-                field::RobotCommand::Wheels { left, right } => (left + right) / 2.0,
-            };
             // ... until unsticking takes over.
-            let command = match unsticker.update(
-                t,
-                skills::Motion {
-                    commanded_speed: commanded,
-                    speed: robot.velocity.norm(),
-                    position: robot.pose.position,
-                },
-                &obstacles,
-                &f,
-                &params,
-            ) {
-                Some(escape) => {
-                    go_to_point(&robot.pose, escape, &gains).unwrap_or(field::RobotCommand::STOP)
-                }
+            let motion = skills::Motion::new(
+                wanted,
+                profile.robot.wheel_base,
+                robot.velocity,
+                &robot.pose,
+            );
+            let command = match unsticker.update(t, motion, &obstacles, &f, &params) {
+                Some(escape) => escape.command(&params),
                 None => wanted,
             };
             senses.command(&mut sim, me, within_limits(command, &profile.robot));
@@ -563,27 +553,16 @@ fn unstuck(
     t: f64,
     robot: &field::RobotState,
     profile: &field::Profile,
-    gains: &ControlGains,
 ) -> field::RobotCommand {
-    let commanded_speed = match command {
-        field::RobotCommand::Velocity { v, .. } => v,
-        field::RobotCommand::Wheels { left, right } => (left + right) / 2.0,
-    };
-    let motion = skills::Motion {
-        commanded_speed,
-        speed: robot.velocity.norm(),
-        position: robot.pose.position,
-    };
-    match unsticker.update(
-        t,
-        motion,
-        &[],
-        &profile.field,
-        &skills::UnstickParams::default(),
-    ) {
-        Some(escape) => go_to_point(&robot.pose, escape, gains)
-            .map(|c| within_limits(c, &profile.robot))
-            .unwrap_or(field::RobotCommand::STOP),
+    let motion = skills::Motion::new(
+        command,
+        profile.robot.wheel_base,
+        robot.velocity,
+        &robot.pose,
+    );
+    let params = skills::UnstickParams::default();
+    match unsticker.update(t, motion, &[], &profile.field, &params) {
+        Some(escape) => within_limits(escape.command(&params), &profile.robot),
         None => command,
     }
 }
@@ -625,7 +604,7 @@ fn play_for_goal(
         let target = shot_target(&seen, &profile);
         let robot = seen.robots[0];
         let command = act(&robot.pose, decide(&seen, target), gains, &profile.robot);
-        let command = unstuck(command, &mut unsticker, t, &robot, &profile, gains);
+        let command = unstuck(command, &mut unsticker, t, &robot, &profile);
         senses.command(sim, me, command);
         senses.step_frame(sim);
     }

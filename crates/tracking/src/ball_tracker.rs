@@ -185,15 +185,24 @@ impl BallTracker {
         // course (a bounce, a hit): when a few frames of it run on a course the filter
         // does not follow, start again from that course rather than smooth through it.
         // Spurious detections rarely stand nearest the ball three frames running.
+        // Not seen for a few frames: look for it anywhere, as if lost, since a referee
+        // may have put it somewhere else (VSSReferee's free balls, SSL ball placement).
         let predicted = filter.position();
         let reach = c.search_radius + c.top_speed * self.dt * self.missed as f64;
-        let near = nearest
-            .map(|(p, _)| p)
-            .filter(|p| (p - predicted).norm() <= reach);
+        let unseen = self.missed >= c.course_confirm_frames;
+        let watched: Vec<Vec2> = if unseen {
+            sightings.to_vec()
+        } else {
+            nearest
+                .map(|(p, _)| p)
+                .filter(|p| (p - predicted).norm() <= reach)
+                .into_iter()
+                .collect()
+        };
         let course = self
             .search
             .feed(
-                near.into_iter(),
+                watched.into_iter(),
                 t,
                 c.top_speed,
                 c.confirm_tolerance,
@@ -204,9 +213,8 @@ impl BallTracker {
         self.outliers = if fused { 0 } else { self.outliers + 1 };
         if let Some(found) = course {
             // Two outliers in a row at least: one stray detection never turns the ball.
-            if self.outliers >= 2
-                && (found.velocity - filter.velocity()).norm() > c.course_change_speed
-            {
+            let new_course = (found.velocity - filter.velocity()).norm() > c.course_change_speed;
+            if self.outliers >= 2 && (new_course || unseen) {
                 let sigma = chain_velocity_sigma(&found, self.dt, c.measurement_noise);
                 filter.restart(found.position, found.velocity, sigma);
                 self.missed = 0;

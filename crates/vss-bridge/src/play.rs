@@ -138,6 +138,25 @@ impl Squad {
         attack_sign: f64,
         situation: Situation,
     ) -> tracking::WorldModel {
+        let mut model = self.observe(&frame, attack_sign);
+        self.acts_at = frame.t + self.lookahead;
+        if self.lookahead > 0.0 {
+            self.sent
+                .retain(|(_, s)| s.acts_at >= frame.t - SENT_MEMORY_S);
+            model = predicted_with_commands(
+                &self.tracker,
+                self.acts_at,
+                attack_sign,
+                &self.sent,
+                &self.profile.robot,
+            );
+        }
+        model.situation = situation;
+        model
+    }
+
+    /// The tracker takes a frame (one the team will not decide on, or the one it will).
+    fn observe(&mut self, frame: &DetectionFrame, attack_sign: f64) -> tracking::WorldModel {
         if !self.started {
             // FIRASim reports every robot with its number and heading: the first frame
             // is where everyone starts.
@@ -155,21 +174,7 @@ impl Squad {
             self.tracker.reset(frame.t, &start, ball);
             self.started = true;
         }
-        let mut model = self.tracker.update(&frame, attack_sign);
-        self.acts_at = frame.t + self.lookahead;
-        if self.lookahead > 0.0 {
-            self.sent
-                .retain(|(_, s)| s.acts_at >= frame.t - SENT_MEMORY_S);
-            model = predicted_with_commands(
-                &self.tracker,
-                self.acts_at,
-                attack_sign,
-                &self.sent,
-                &self.profile.robot,
-            );
-        }
-        model.situation = situation;
-        model
+        self.tracker.update(frame, attack_sign)
     }
 
     /// Robot `n`'s command of this frame went out.
@@ -281,69 +286,83 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
             continue;
         };
         last_heard = Instant::now();
-        let Ok(env) = vss::Environment::decode(&buf[..len]) else {
-            report.bad_packets += 1;
-            continue;
-        };
-        report.environments += 1;
-        if let Some(p) = env.field.as_ref().and_then(vss::convert::profile_of) {
-            if p != field {
-                field = p;
-                squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
+        // Every Environment queued: the tracker takes each, the team decides on the
+        // newest. A client that fell behind (a burst at the start of a lock-step serve, a
+        // stall) catches up at once; answering each stale frame in turn would keep it
+        // that far behind for good, since a lock-step serve steps on each answer.
+        let (queued, bad) = queued_environments(&environment, &mut buf, len)?;
+        report.bad_packets += bad;
+        let mut newest: Option<(DetectionFrame, f64)> = None;
+        for env in queued {
+            report.environments += 1;
+            if env.frame.is_some() {
+                if let Some((older, sign)) = newest.take() {
+                    squad.observe(&older, sign);
+                }
             }
-        }
-        let Some(frame) = env.frame.as_ref() else {
-            continue;
-        };
-        // Simulated time from the step (ms); a step that goes back is a restarted
-        // simulator: start over with fresh filters.
-        if last_step.is_some_and(|s| env.step < s) {
-            squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
-            first_step = None;
-        }
-        last_step = Some(env.step);
-        let t0 = *first_step.get_or_insert(env.step);
-        let t = (env.step - t0) as f64 / 1000.0;
-        let detections = vss::convert::detection_frame(frame, t);
-        for r in detections.robots.iter().filter(|r| r.team == config.team) {
-            let (Some(id), at) = (r.id, field::Vec2::new(r.x, r.y)) else {
+            if let Some(p) = env.field.as_ref().and_then(vss::convert::profile_of) {
+                if p != field {
+                    field = p;
+                    squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
+                }
+            }
+            let Some(frame) = env.frame.as_ref() else {
                 continue;
             };
-            match last_seen.iter_mut().find(|(n, _)| *n == id) {
-                Some(entry) => {
-                    // A jump no robot can drive in a step is a teleport, not travel.
-                    let step = (at - entry.1).norm();
-                    if step < 100.0 {
-                        report.distance_m += step / 1000.0;
+            // Simulated time from the step (ms); a step that goes back is a restarted
+            // simulator: start over with fresh filters.
+            if last_step.is_some_and(|s| env.step < s) {
+                squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
+                first_step = None;
+            }
+            last_step = Some(env.step);
+            let t0 = *first_step.get_or_insert(env.step);
+            let t = (env.step - t0) as f64 / 1000.0;
+            let detections = vss::convert::detection_frame(frame, t);
+            for r in detections.robots.iter().filter(|r| r.team == config.team) {
+                let (Some(id), at) = (r.id, field::Vec2::new(r.x, r.y)) else {
+                    continue;
+                };
+                match last_seen.iter_mut().find(|(n, _)| *n == id) {
+                    Some(entry) => {
+                        // A jump no robot can drive in a step is a teleport, not travel.
+                        let step = (at - entry.1).norm();
+                        if step < 100.0 {
+                            report.distance_m += step / 1000.0;
+                        }
+                        entry.1 = at;
                     }
-                    entry.1 = at;
+                    None => last_seen.push((id, at)),
                 }
-                None => last_seen.push((id, at)),
             }
+            let sign = *attack_sign.get_or_insert_with(|| {
+                // Defend the half our robots stand in.
+                let xs: Vec<f64> = detections
+                    .robots
+                    .iter()
+                    .filter(|r| r.team == config.team)
+                    .map(|r| r.x)
+                    .collect();
+                let mean = xs.iter().sum::<f64>() / xs.len().max(1) as f64;
+                if mean <= 0.0 {
+                    1.0
+                } else {
+                    -1.0
+                }
+            });
+            report.goals = match config.team {
+                TeamColor::Blue => [env.goals_blue, env.goals_yellow],
+                TeamColor::Yellow => [env.goals_yellow, env.goals_blue],
+            };
+            newest = Some((detections, sign));
         }
-        let sign = *attack_sign.get_or_insert_with(|| {
-            // Defend the half our robots stand in.
-            let xs: Vec<f64> = detections
-                .robots
-                .iter()
-                .filter(|r| r.team == config.team)
-                .map(|r| r.x)
-                .collect();
-            let mean = xs.iter().sum::<f64>() / xs.len().max(1) as f64;
-            if mean <= 0.0 {
-                1.0
-            } else {
-                -1.0
-            }
-        });
-        let (ours, theirs) = match config.team {
-            TeamColor::Blue => (env.goals_blue, env.goals_yellow),
-            TeamColor::Yellow => (env.goals_yellow, env.goals_blue),
+        let Some((detections, sign)) = newest else {
+            continue;
         };
-        report.goals = [ours, theirs];
+        let t = detections.t;
         let situation = Situation {
-            our_goals: ours,
-            their_goals: theirs,
+            our_goals: report.goals[0],
+            their_goals: report.goals[1],
             time_left: None,
         };
         let decided = squad.decide(detections, sign, situation);
@@ -378,9 +397,55 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
     Ok(report)
 }
 
+/// The Environment in `buf[..len]` and every one queued behind it on `socket`, oldest
+/// first, and how many datagrams did not decode.
+fn queued_environments(
+    socket: &std::net::UdpSocket,
+    buf: &mut [u8],
+    len: usize,
+) -> std::io::Result<(Vec<vss::Environment>, u64)> {
+    let (mut queued, mut bad) = (Vec::new(), 0);
+    let mut next = Some(len);
+    while let Some(len) = next {
+        match vss::Environment::decode(&buf[..len]) {
+            Ok(env) => queued.push(env),
+            Err(_) => bad += 1,
+        }
+        next = vss::net::receive(socket, buf, Duration::ZERO)?.map(|(n, _)| n);
+    }
+    Ok((queued, bad))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_queued_environment_is_read_oldest_first_and_bad_ones_counted() {
+        let socket = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+        let sender = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+        let to = socket.local_addr().unwrap();
+        for step in 1..=5u32 {
+            let env = vss::Environment {
+                step,
+                ..Default::default()
+            };
+            sender.send_to(&env.encode_to_vec(), to).unwrap();
+            if step == 3 {
+                sender.send_to(&[0xff; 7], to).unwrap();
+            }
+        }
+        let mut buf = vec![0u8; 65_536];
+        let (len, _) = vss::net::receive(&socket, &mut buf, Duration::from_secs(2))
+            .unwrap()
+            .unwrap();
+        // Loopback delivers in order; give the last datagrams time to land.
+        std::thread::sleep(Duration::from_millis(50));
+        let (queued, bad) = queued_environments(&socket, &mut buf, len).unwrap();
+        let steps: Vec<u32> = queued.iter().map(|e| e.step).collect();
+        assert_eq!(steps, [1, 2, 3, 4, 5]);
+        assert_eq!(bad, 1);
+    }
 
     #[test]
     fn over_a_loop_delay_the_team_decides_where_its_commands_will_have_taken_it() {
