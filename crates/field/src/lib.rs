@@ -29,6 +29,6 @@ pub use geometry::{normalize_angle, Pose, Vec2};
 pub use ids::{RobotId, TeamColor};
 pub use profile::{
     Boundary, Field, FieldProfile, Frames, Markers, Profile, RobotFrame, RobotModel, Rules,
-    StuckBallSpot, UnknownProfile,
+    UnknownProfile,
 };
 pub use state::{BallState, RobotState, WorldState};

@@ -305,45 +305,8 @@ pub struct Rules {
     pub halves: u32,
     /// A ball that has not moved more than this (mm) ...
     pub stuck_ball_distance: f64,
-    /// ... for this long (s) is stuck and placed at `stuck_ball_spot`.
+    /// ... for this long (s) is stuck and placed on the centre line.
     pub stuck_ball_time: f64,
-    pub stuck_ball_spot: StuckBallSpot,
-}
-
-/// Where the embedded referee puts a stuck ball.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum StuckBallSpot {
-    /// On the centre line, level with where it stuck (the 1997 rules).
-    CentreLine,
-    /// On the free-ball mark of the quadrant it stuck in (the VSS rules' FREE_BALL):
-    /// this far from the goal line and from the side line, mm.
-    FreeBallMark {
-        from_goal_line: f64,
-        from_side_line: f64,
-    },
-}
-
-impl StuckBallSpot {
-    /// The free-ball mark of the quadrant of the field (`half_length` by `half_width`,
-    /// mm) on the side of `x_sign` and `y_sign`, if this is a free-ball rule.
-    pub fn free_ball_mark(
-        &self,
-        half_length: f64,
-        half_width: f64,
-        x_sign: f64,
-        y_sign: f64,
-    ) -> Option<Vec2> {
-        match *self {
-            StuckBallSpot::CentreLine => None,
-            StuckBallSpot::FreeBallMark {
-                from_goal_line,
-                from_side_line,
-            } => Some(Vec2::new(
-                x_sign.signum() * (half_length - from_goal_line),
-                y_sign.signum() * (half_width - from_side_line),
-            )),
-        }
-    }
 }
 
 impl Rules {
@@ -457,17 +420,10 @@ impl Profile {
             halves: 2,
             stuck_ball_distance: 50.0,
             stuck_ball_time: 10.0,
-            stuck_ball_spot: StuckBallSpot::CentreLine,
         };
-        // VSSReferee: halves of 300 s, a ball that hardly moves for 5 s is a free ball on
-        // its quadrant's mark: 375 mm from the goal line and 250 mm from the side line on
-        // the 3 v 3 field, 550 mm and 300 mm on the 5 v 5 one.
-        let vss_rules = |from_goal_line, from_side_line| Rules {
+        // VSSReferee: halves of 300 s, a ball that hardly moves for 5 s is restarted.
+        let vss_rules = Rules {
             stuck_ball_time: 5.0,
-            stuck_ball_spot: StuckBallSpot::FreeBallMark {
-                from_goal_line,
-                from_side_line,
-            },
             ..rules
         };
         let golf_ball = |diameter, mass, top_speed| BallSpec {
@@ -490,7 +446,7 @@ impl Profile {
         // The SSL robots are round and larger.
         let ssl = (ssl_robot, ssl_frames, cmunited_markers, rules, 30.0);
         // FIRASim steps 16 ms at a time and sends one frame a step.
-        let vss = |rules| (vss_robot, vss_frames, vss_markers, rules, 62.5);
+        let vss = (vss_robot, vss_frames, vss_markers, vss_rules, 62.5);
         // An overhead camera of 640 x 480 px centred on the field at `px_per_mm`.
         let camera = |px_per_mm: f64| {
             Some(Calibration {
@@ -568,7 +524,7 @@ impl Profile {
                     },
                     golf_ball(43.0, 0.043, 3000.0),
                     3,
-                    vss(vss_rules(375.0, 250.0)),
+                    vss,
                     // 1700 x 1300 mm with the goals: 578 x 442 px.
                     camera(0.34),
                 ),
@@ -586,7 +542,7 @@ impl Profile {
                     },
                     golf_ball(43.0, 0.043, 3000.0),
                     5,
-                    vss(vss_rules(550.0, 300.0)),
+                    vss,
                     // 2500 x 1800 mm with the goals: 600 x 432 px.
                     camera(0.24),
                 ),

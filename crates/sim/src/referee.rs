@@ -275,18 +275,7 @@ impl Referee {
             self.stuck_anchor = ball;
             self.stuck_since = t;
         } else if t - self.stuck_since >= self.profile.rules.stuck_ball_time {
-            let field = &self.profile.field;
-            let p = match self.profile.rules.stuck_ball_spot.free_ball_mark(
-                field.half_length(),
-                field.half_width(),
-                ball.x,
-                ball.y,
-            ) {
-                // A free ball: on its quadrant's mark, or beside it towards the centre
-                // line when a robot stands there.
-                Some(mark) => self.free_spot(&state, mark, Vec2::new(1.0, 0.0)),
-                None => self.free_spot(&state, Vec2::new(0.0, ball.y), Vec2::new(0.0, 1.0)),
-            };
+            let p = self.free_spot(&state, Vec2::new(0.0, ball.y), Vec2::new(0.0, 1.0));
             self.place_ball(sim, p, t);
             events.push(MatchEvent {
                 t,

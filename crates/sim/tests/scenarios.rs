@@ -346,32 +346,6 @@ fn a_ball_that_does_not_move_for_ten_seconds_is_placed_on_the_centre_line() {
 }
 
 #[test]
-fn on_a_vss_field_a_stuck_ball_is_a_free_ball_on_its_quadrants_mark() {
-    let p = FieldProfile::Vss3v3.profile();
-    let (mut sim, mut referee) = two_robot_match(&p);
-    sim.place_robot(blue(0), Pose::new(-100.0, -560.0, 0.0))
-        .unwrap();
-    sim.place_robot(blue(1), Pose::new(-100.0, 560.0, 0.0))
-        .unwrap();
-    // Against the bottom wall in the -x half: quadrant 3, whose mark is 375 mm from the
-    // goal line and 250 mm from the side line.
-    sim.place_ball(Vec2::new(-30.0, -620.0), Vec2::zeros());
-    let mut stuck = Vec::new();
-    for _ in 0..(60 * 7) {
-        sim.step_frame();
-        for event in referee.update(&mut sim) {
-            if let MatchEventKind::StuckBall { x, y } = event.kind {
-                stuck.push((event.t, x, y));
-            }
-        }
-    }
-    assert_eq!(stuck.len(), 1, "{stuck:?}");
-    let (t, x, y) = stuck[0];
-    assert!((t - p.rules.stuck_ball_time).abs() < 0.1, "{t}");
-    assert_eq!((x, y), (-375.0, -400.0));
-}
-
-#[test]
 fn an_ssl_robot_kicks_the_ball_at_its_front_along_its_heading() {
     let p = FieldProfile::SslB.profile();
     let reach = p.frames.player.length() / 2.0 + p.ball.radius();

@@ -403,9 +403,8 @@ impl CmunitedBrain {
     }
 
     /// A set play for the stuck-ball restart: the referee will place a ball that has not
-    /// moved for the rule's time at the nearest free point on the centre line (or on
-    /// its quadrant's free-ball mark, VSS), so, a little before, the field robot nearest
-    /// to that point waits just behind it.
+    /// moved for the rule's time at the nearest free point on the centre line, so, a
+    /// little before, the field robot nearest to that point waits just behind it.
     fn restart_taker(&mut self, world: &WorldModel, ball: &BallEstimate) -> Option<(usize, Pose)> {
         if (ball.position - self.stuck.anchor).norm() > self.rules.stuck_ball_distance {
             self.stuck = StuckWatch {
@@ -420,21 +419,12 @@ impl CmunitedBrain {
         // Lined up behind the restart spot for a shot, so the first touch is the shot.
         let f = self.field;
         let r = self.bodies.ball_radius;
-        let spot = self
-            .rules
-            .stuck_ball_spot
-            .free_ball_mark(
-                f.half_length(),
-                f.half_width(),
-                ball.position.x,
-                ball.position.y,
-            )
-            .unwrap_or(Vec2::new(
-                0.0,
-                ball.position
-                    .y
-                    .clamp(-f.half_width() + r, f.half_width() - r),
-            ));
+        let spot = Vec2::new(
+            0.0,
+            ball.position
+                .y
+                .clamp(-f.half_width() + r, f.half_width() - r),
+        );
         let u = (self.shot_target(spot) - spot)
             .try_normalize(1e-9)
             .unwrap_or(Vec2::new(1.0, 0.0));

@@ -4,7 +4,7 @@
 //! everyone else in the places the rules leave free (own half at kick-offs, away from the
 //! penalty, outside the ball's reach at a free ball).
 
-use field::{Pose, Profile, StuckBallSpot, Vec2};
+use field::{Pose, Profile, Vec2};
 use std::f64::consts::FRAC_PI_2;
 use vss::{Color, Foul, Quadrant};
 
@@ -34,27 +34,26 @@ impl Restart {
     }
 }
 
-/// The free-ball mark of a quadrant (1 is +x +y, then anticlockwise), mm: where the VSS
-/// rules put it (the profile's stuck-ball spot).
+/// The free-ball mark of a quadrant (1 is +x +y, then anticlockwise), mm. The VSS rules
+/// put it 375 mm from the goal line and 250 mm from the side line on the 3 v 3 field,
+/// 550 mm and 300 mm on the 5 v 5 one (the bigger field).
 pub fn free_ball_mark(quadrant: Quadrant, profile: &Profile) -> Vec2 {
     let f = profile.field;
-    let (x_sign, y_sign) = match quadrant {
-        Quadrant::Quadrant1 | Quadrant::NoQuadrant => (1.0, 1.0),
-        Quadrant::Quadrant2 => (-1.0, 1.0),
-        Quadrant::Quadrant3 => (-1.0, -1.0),
-        Quadrant::Quadrant4 => (1.0, -1.0),
+    let (from_goal_line, from_side_line) = if f.length < 2000.0 {
+        (375.0, 250.0)
+    } else {
+        (550.0, 300.0)
     };
-    // A field whose rules have no free ball (not a VSS one): the 3 v 3 distances.
-    let vss = StuckBallSpot::FreeBallMark {
-        from_goal_line: 375.0,
-        from_side_line: 250.0,
-    };
-    let spot = match profile.rules.stuck_ball_spot {
-        StuckBallSpot::CentreLine => vss,
-        spot => spot,
-    };
-    spot.free_ball_mark(f.half_length(), f.half_width(), x_sign, y_sign)
-        .unwrap_or_default()
+    let (x, y) = (
+        f.half_length() - from_goal_line,
+        f.half_width() - from_side_line,
+    );
+    match quadrant {
+        Quadrant::Quadrant1 | Quadrant::NoQuadrant => Vec2::new(x, y),
+        Quadrant::Quadrant2 => Vec2::new(-x, y),
+        Quadrant::Quadrant3 => Vec2::new(-x, -y),
+        Quadrant::Quadrant4 => Vec2::new(x, -y),
+    }
 }
 
 /// Poses (mm, radians, field coordinates) for our `count` robots at `restart`, for a team
