@@ -4,8 +4,8 @@
 //! moment is stuck. It then drives straight away from the closest obstacle (a robot or a
 //! wall) for a short while, forwards or backwards along its own axis: a square robot
 //! pressed against others may be unable to turn (its corners hold it), and going to a
-//! point would start with a turn. An escape that got it nowhere is followed by one the
-//! other way.
+//! point would start with a turn. Stuck again soon after an escape, it tries the other
+//! way.
 
 use crate::obstacle_avoidance::Obstacle;
 use field::{Field, Pose, RobotCommand, Vec2};
@@ -100,9 +100,12 @@ pub struct Unsticker {
     /// The last escape's direction: when it did not free the robot, or the way out lies
     /// square to it, the next escape tries the other way.
     last_direction: f64,
-    /// Where the last escape set off from.
-    escaped_from: Option<Vec2>,
+    /// When the last escape ended.
+    escaped_at: Option<f64>,
 }
+
+/// Stuck again within this time of an escape's end (s): the escape's way was blocked.
+const ESCAPE_AGAIN_S: f64 = 1.0;
 
 impl Unsticker {
     /// Given the time, the robot's motion, the obstacles and the field: the escape while
@@ -126,6 +129,7 @@ impl Unsticker {
                 return Some(escape);
             }
             self.escape = None;
+            self.escaped_at = Some(until);
             self.still_since = None;
         }
         let commanded = commanded_speed.abs() > params.commanded_speed;
@@ -138,12 +142,10 @@ impl Unsticker {
             } else if t - since >= params.stuck_after {
                 let away = away_from_closest(me, obstacles, field);
                 let along = away.dot(&Vec2::new(heading.cos(), heading.sin()));
-                // Stuck again where the last escape set off: that way was blocked (or
-                // led back), try the other. Otherwise away from the closest obstacle, or
-                // the other way from last time when that lies square to the robot.
-                let again = self
-                    .escaped_from
-                    .is_some_and(|p| (me - p).norm() < 2.5 * params.still_distance);
+                // Stuck again soon after an escape: that way was blocked too, try the
+                // other. Otherwise away from the closest obstacle, or the other way from
+                // last time when that lies square to the robot.
+                let again = self.escaped_at.is_some_and(|e| t - e < ESCAPE_AGAIN_S);
                 let direction = if !again && along.abs() > 0.3 {
                     along.signum()
                 } else if self.last_direction < 0.0 {
@@ -152,7 +154,6 @@ impl Unsticker {
                     -1.0
                 };
                 self.last_direction = direction;
-                self.escaped_from = Some(me);
                 let escape = Escape {
                     towards: me + away * params.escape_distance,
                     direction,
@@ -247,7 +248,7 @@ mod tests {
     }
 
     #[test]
-    fn an_escape_that_gets_nowhere_is_followed_by_one_the_other_way() {
+    fn stuck_again_soon_after_an_escape_it_tries_the_other_way() {
         let f = FieldProfile::Vss3v3.profile().field;
         let p = UnstickParams::default();
         // Wedged between a robot ahead (+y, the way it faces) and one behind, pushing.
@@ -269,7 +270,7 @@ mod tests {
         let first = u.update(stuck, wedged, &others, &f, &p).expect("stuck");
         // Backwards, away from the one ahead, the closer.
         assert_eq!(first.direction, -1.0);
-        // It got nowhere: stuck again on the spot, it drives forwards.
+        // It got nowhere: stuck again soon after, it drives forwards.
         let done = stuck + p.escape_time + 0.05;
         assert_eq!(u.update(done, wedged, &others, &f, &p), None);
         let second = u
