@@ -30,7 +30,8 @@ pub struct ServeConfig {
     pub commands: SocketAddr,
     /// How many times FIRASim's rate (60 steps of 16 ms a wall second).
     pub speed: f64,
-    /// Each step waits (up to 200 ms) for the commands of every team heard from so far.
+    /// Each step waits (up to 200 ms) for the commands of every team heard from so far;
+    /// the first, once, up to a second for both teams.
     pub lockstep: bool,
     /// Seconds to play; on until stopped when `None` (FIRASim has no end).
     pub duration: Option<f64>,
@@ -307,13 +308,19 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
     let started = Instant::now();
     let mut last_positions: Vec<(RobotId, Vec2)> = Vec::new();
     while (report.steps as f64) * STEP < duration - 1e-9 {
-        // In lock-step, the commands of each team heard from before stepping.
-        let mut waiting = if config.lockstep && report.steps > 0 {
+        // In lock-step, the commands of each team heard from before stepping. Before
+        // anyone is heard, once the first Environment is out: both teams, for up to a
+        // second, so that clients slow to start (a loaded machine) do not find a burst
+        // of steps played without them.
+        let starting = config.lockstep && report.steps == 1 && heard == [false, false];
+        let mut waiting = if starting {
+            [true, true]
+        } else if config.lockstep && report.steps > 0 {
             heard
         } else {
             [false, false]
         };
-        let deadline = Instant::now() + Duration::from_millis(200);
+        let deadline = Instant::now() + Duration::from_millis(if starting { 1000 } else { 200 });
         loop {
             let wait = if waiting.iter().any(|w| *w) {
                 deadline.saturating_duration_since(Instant::now())
