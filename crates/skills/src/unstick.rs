@@ -25,8 +25,6 @@ pub struct UnstickParams {
     pub stuck_after: f64,
     /// It then drives away for this long (s) ...
     pub escape_time: f64,
-    /// ... towards a point this far from the obstacle's direction (mm) ...
-    pub escape_distance: f64,
     /// ... at this speed (mm/s), straight.
     pub escape_speed: f64,
 }
@@ -39,7 +37,6 @@ impl Default for UnstickParams {
             still_distance: 20.0,
             stuck_after: 0.3,
             escape_time: 0.6,
-            escape_distance: 200.0,
             escape_speed: 400.0,
         }
     }
@@ -57,11 +54,9 @@ pub struct Motion {
     pub heading: f64,
 }
 
-/// A way out of a jam: the point to escape towards, and which way along its own axis the
-/// robot drives there.
+/// A way out of a jam: which way along its own axis the robot drives.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Escape {
-    pub towards: Vec2,
     /// +1 forwards, -1 backwards.
     pub direction: f64,
 }
@@ -154,10 +149,7 @@ impl Unsticker {
                     -1.0
                 };
                 self.last_direction = direction;
-                let escape = Escape {
-                    towards: me + away * params.escape_distance,
-                    direction,
-                };
+                let escape = Escape { direction };
                 self.escape = Some((t + params.escape_time, escape));
                 return Some(escape);
             }
@@ -220,10 +212,6 @@ mod tests {
         assert_eq!(u.update(0.0, pushing, &[], &f, &p), None);
         assert_eq!(u.update(0.2, pushing, &[], &f, &p), None);
         let escape = u.update(0.35, pushing, &[], &f, &p).expect("stuck");
-        assert!(
-            escape.towards.y < me.y - 100.0,
-            "away from the wall: {escape:?}"
-        );
         // Backwards, straight: away from the wall it faces.
         assert_eq!(escape.direction, -1.0);
         assert_eq!(
@@ -284,13 +272,18 @@ mod tests {
                 omega: 0.0
             }
         );
-        // Free of the jam and stuck elsewhere later: away from the closest again.
+        // Free of the jam and stuck elsewhere, long after: away from the closest again
+        // (the robot behind it: forwards), not the other way from last time.
         let elsewhere = motion(600.0, 0.0, Vec2::new(400.0, 0.0));
-        let later = done + stuck + p.escape_time + 0.05;
-        assert_eq!(u.update(later, elsewhere, &[], &f, &p), None);
+        let behind = Obstacle {
+            position: Vec2::new(400.0, -76.0),
+            radius: 53.0,
+        };
+        let later = done + stuck + p.escape_time + ESCAPE_AGAIN_S + 0.5;
+        assert_eq!(u.update(later, elsewhere, &[behind], &f, &p), None);
         let third = u
-            .update(later + stuck, elsewhere, &[others[0]], &f, &p)
+            .update(later + stuck, elsewhere, &[behind], &f, &p)
             .expect("stuck elsewhere");
-        assert!(third.towards.x > 400.0, "{third:?}");
+        assert_eq!(third.direction, 1.0);
     }
 }

@@ -190,19 +190,14 @@ impl BallTracker {
         let predicted = filter.position();
         let reach = c.search_radius + c.top_speed * self.dt * self.missed as f64;
         let unseen = self.missed >= c.course_confirm_frames;
-        let watched: Vec<Vec2> = if unseen {
-            sightings.to_vec()
-        } else {
-            nearest
-                .map(|(p, _)| p)
-                .filter(|p| (p - predicted).norm() <= reach)
-                .into_iter()
-                .collect()
-        };
+        let anywhere = sightings.iter().copied().filter(|_| unseen);
+        let near = nearest
+            .map(|(p, _)| p)
+            .filter(|p| !unseen && (p - predicted).norm() <= reach);
         let course = self
             .search
             .feed(
-                watched.into_iter(),
+                anywhere.chain(near),
                 t,
                 c.top_speed,
                 c.confirm_tolerance,
