@@ -495,7 +495,7 @@ impl Match {
         }
         self.frame += 1;
         self.strike_brains(state.t);
-        let mut decided: Vec<(RobotId, RobotCommand)> = Vec::new();
+        let mut decided: Vec<(RobotId, RobotCommand)> = Vec::with_capacity(state.robots.len());
         let mut team_events: Vec<(TeamColor, TeamEvent)> = Vec::new();
         // Kicks asked for by brains in this process (robots without a kicker never ask);
         // brains in agent processes send motion commands only.

@@ -200,3 +200,39 @@ fn the_first_cmunited_team_beats_idle_without_conceding() {
     );
     assert!(home >= 3 && away == 0, "{home} - {away}");
 }
+
+#[test]
+fn bench_json_reports_every_figure_in_one_object() {
+    let out = robosoccer(&["bench", "--duration", "3", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let all: Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let modes: Vec<&str> = all["matches"]
+        .as_array()
+        .expect("the matches")
+        .iter()
+        .map(|m| {
+            assert!(m["speed"].as_f64().is_some_and(|s| s > 0.0), "{m}");
+            m["perception"].as_str().unwrap_or_default()
+        })
+        .collect();
+    assert_eq!(modes, ["truth", "detections", "camera"]);
+    for (part, figure) in [
+        ("vision", "vision_ms"),
+        ("vision", "read_once_ms"),
+        ("vision", "render_ms"),
+        ("skills", "decision_us"),
+        ("team", "frame_us"),
+        ("server", "commands_per_s"),
+    ] {
+        assert!(
+            all[part][figure].as_f64().is_some_and(|v| v > 0.0),
+            "{part}.{figure}: {}",
+            all[part]
+        );
+    }
+    assert_eq!(all["team"]["team"], "cmunited");
+}

@@ -35,9 +35,13 @@ fn blue(n: u8) -> RobotId {
 
 #[test]
 fn a_ball_rolled_at_a_wall_bounces_with_the_configured_restitution() {
-    let p = profile();
+    // Without the table's friction, which would take its share of the speed in the
+    // steps around the bounce (the more, the longer the step).
+    let mut p = profile();
+    p.ball.sliding_deceleration = 0.0;
+    p.ball.rolling_deceleration = 0.0;
     for speed in [600.0, 1000.0, 1500.0] {
-        let mut sim = one_robot_world();
+        let mut sim = one_robot_world_on(&p);
         sim.place_ball(Vec2::new(300.0, 500.0), Vec2::new(0.0, speed));
         let mut before = sim.state().ball.velocity;
         let mut after = None;
@@ -53,7 +57,7 @@ fn a_ball_rolled_at_a_wall_bounces_with_the_configured_restitution() {
         let after = after.expect("the ball came back from the wall");
         let ratio = -after.y / before.y;
         assert!(
-            (ratio - p.ball.wall_restitution).abs() < 0.05,
+            (ratio - p.ball.wall_restitution).abs() < 0.02,
             "speed {speed}: restitution {ratio}, configured {}",
             p.ball.wall_restitution
         );

@@ -376,6 +376,14 @@ impl Tracker {
             .iter()
             .map(|&i| self.robots[i].filter.velocity() * period)
             .collect();
+        // Cheap rejection first (most detections are specks far from every robot):
+        // farther than the gate from the whole stretch.
+        let reach_squared: Vec<f64> = (0..tracks.len())
+            .map(|k| {
+                let reach = bounds[k] + steps[k].norm();
+                reach * reach
+            })
+            .collect();
         let cost = |k: usize, j: usize| {
             let to_anchor = points[j] - anchors[k];
             if let Some(id) = ids.get(j).copied().flatten() {
@@ -383,9 +391,7 @@ impl Tracker {
                 let robot = self.robots[tracks[k]].id.number;
                 return (id == robot).then(|| to_anchor.norm());
             }
-            // Cheap rejection first: farther than the gate from the whole stretch.
-            let reach = bounds[k] + steps[k].norm();
-            if to_anchor.norm_squared() > reach * reach {
+            if to_anchor.norm_squared() > reach_squared[k] {
                 return None;
             }
             let d = if config.association.filtered() {
