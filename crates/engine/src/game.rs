@@ -429,7 +429,9 @@ impl Match {
             Perception::Detections | Perception::Camera => {
                 let frame = match &mut self.camera {
                     Some((renderer, vision)) => {
-                        let (image, _, _) = renderer.render(&state);
+                        // The last frame's pixels make the buffer of this one.
+                        let buffer = self.camera_frame.take().map(|f| f.rgb).unwrap_or_default();
+                        let (image, _, _) = renderer.render_reusing(&state, buffer);
                         // The renderer makes frames of the configured size.
                         let seen = vision
                             .process(&image)

@@ -61,6 +61,10 @@ pub struct Renderer {
     noise: CameraNoise,
     /// Field coordinate (mm) of every pixel's centre, row-major; NaN where none.
     field_of_pixel: Vec<[f32; 2]>,
+    /// For each `TILE` x `TILE` block of pixels (row-major, `tiles_wide` a row), the field
+    /// box of its pixel centres: [min x, max x, min y, max y] (infinite when it has none).
+    tiles: Vec<[f32; 4]>,
+    tiles_wide: usize,
     /// Brightness gain of every pixel.
     gain: Vec<f32>,
     /// The static scene, lit.
@@ -116,6 +120,23 @@ impl Renderer {
                 (1.0 - noise.lighting_falloff * r * r) as f32
             })
             .collect();
+        let tiles_wide = w.div_ceil(TILE);
+        let mut tiles = vec![
+            [
+                f32::INFINITY,
+                f32::NEG_INFINITY,
+                f32::INFINITY,
+                f32::NEG_INFINITY
+            ];
+            tiles_wide * h.div_ceil(TILE)
+        ];
+        for (i, &[x, y]) in field_of_pixel.iter().enumerate() {
+            if x.is_nan() || y.is_nan() {
+                continue;
+            }
+            let t = &mut tiles[(i / w / TILE) * tiles_wide + (i % w) / TILE];
+            *t = [t[0].min(x), t[1].max(x), t[2].min(y), t[3].max(y)];
+        }
         let palette = Palette::default();
         let mut background = vec![0u8; w * h * 3];
         for i in 0..w * h {
@@ -138,6 +159,8 @@ impl Renderer {
             ball_radius: profile.ball.radius(),
             noise,
             field_of_pixel,
+            tiles,
+            tiles_wide,
             gain,
             canvas: background.clone(),
             background,
@@ -156,6 +179,16 @@ impl Renderer {
     pub fn render(
         &mut self,
         state: &WorldState,
+    ) -> (CameraFrame, Option<Drawn>, Vec<(RobotState, Drawn)>) {
+        self.render_reusing(state, Vec::new())
+    }
+
+    /// [`Renderer::render`], writing the frame into `buffer` (any contents, typically the
+    /// previous frame's pixels) instead of a new allocation: the same frame, byte for byte.
+    pub fn render_reusing(
+        &mut self,
+        state: &WorldState,
+        buffer: Vec<u8>,
     ) -> (CameraFrame, Option<Drawn>, Vec<(RobotState, Drawn)>) {
         let (w, h) = (
             self.calibration.width as usize,
@@ -186,7 +219,7 @@ impl Renderer {
         let ball = state.ball.position;
         let ball_colour = self.palette.ball;
         let r = self.ball_radius;
-        painted.extend(self.paint(&mut canvas, ball, r, |p| (p - ball).norm() - r, ball_colour));
+        painted.extend(self.paint(&mut canvas, Shape::Disc { centre: ball, r }, ball_colour));
         let drawn_ball = self
             .calibration
             .field_to_pixel(ball)
@@ -200,7 +233,7 @@ impl Renderer {
             t: state.t,
             width: w as u32,
             height: h as u32,
-            rgb: self.with_sensor_noise(&canvas.rgb),
+            rgb: self.with_sensor_noise(&canvas.rgb, buffer),
         };
         // Erase what was painted: the canvas is the static scene again.
         for &[u0, u1, v0, v1] in &painted {
@@ -220,78 +253,148 @@ impl Renderer {
         robot: &RobotState,
         painted: &mut Vec<[usize; 4]>,
     ) {
+        for (shape, colour) in self.robot_shapes(robot) {
+            painted.extend(self.paint(frame, shape, colour));
+        }
+    }
+
+    /// What a robot looks like from above, in painting order: the dark top, the team
+    /// circle and (on our robots) the orientation patch.
+    fn robot_shapes(&self, robot: &RobotState) -> impl Iterator<Item = (Shape, [u8; 3])> {
         let pose = robot.pose;
         let (hx, hy) = (robot.frame.length() / 2.0, robot.frame.width() / 2.0);
         let ahead = unit(pose.heading);
         let left = Vec2::new(-ahead.y, ahead.x);
-        let c = pose.position;
-        // The dark top: a rectangle, signed distance in the robot's own frame.
-        let top = move |p: Vec2| {
-            let d = p - c;
-            let (x, y) = (d.dot(&ahead).abs() - hx, d.dot(&left).abs() - hy);
-            x.max(y)
+        let centre = pose.position;
+        let top = Shape::Rect {
+            centre,
+            ahead,
+            left,
+            hx,
+            hy,
         };
-        painted.extend(self.paint(frame, c, hx.hypot(hy), top, self.palette.robot_top));
         let team = match robot.id.team {
             TeamColor::Blue => self.palette.blue,
             TeamColor::Yellow => self.palette.yellow,
         };
         let tr = self.markers.team_circle_diameter / 2.0;
-        painted.extend(self.paint(frame, c, tr, move |p| (p - c).norm() - tr, team));
-        if self.patches_on_both_teams || robot.id.team == TeamColor::Blue {
-            let patch = c + ahead * self.markers.patch_offset;
-            let pr = self.markers.patch_diameter / 2.0;
-            painted.extend(self.paint(
-                frame,
-                patch,
-                pr,
-                move |p| (p - patch).norm() - pr,
-                self.palette.pink,
-            ));
-        }
+        let patch = (self.patches_on_both_teams || robot.id.team == TeamColor::Blue).then(|| {
+            let r = self.markers.patch_diameter / 2.0;
+            let centre = centre + ahead * self.markers.patch_offset;
+            (Shape::Disc { centre, r }, self.palette.pink)
+        });
+        [
+            (top, self.palette.robot_top),
+            (Shape::Disc { centre, r: tr }, team),
+        ]
+        .into_iter()
+        .chain(patch)
     }
 
-    /// Paints the shape whose signed distance (mm, negative inside) is `distance`, within
-    /// `radius` of `centre`, blending over a pixel's width at the edge; returns the
-    /// rectangle of pixels it may have changed.
-    fn paint(
-        &self,
-        frame: &mut CameraFrame,
-        centre: Vec2,
-        radius: f64,
-        distance: impl Fn(Vec2) -> f64,
-        colour: [u8; 3],
-    ) -> Option<[usize; 4]> {
-        let (w, h) = (frame.width as i64, frame.height as i64);
+    /// The pixel rectangle (u0, u1, v0, v1, inclusive; may be empty) that `shape` may
+    /// touch, the shape's scale there (px/mm), or None when its centre has no pixel.
+    fn extent(&self, shape: &Shape) -> Option<(i64, i64, i64, i64, f64)> {
+        let (w, h) = (
+            self.calibration.width as i64,
+            self.calibration.height as i64,
+        );
         let cal = &self.calibration;
+        let centre = shape.centre();
         let scale = cal.scale_at(centre).max(1e-6);
         let c = cal.field_to_pixel(centre)?;
         // The shape lies within `radius` of its centre: that circle's pixel extent, with a
         // pixel to spare for the soft edge and the lens.
-        let reach = (radius * scale * 1.05 + 1.5).ceil() as i64;
+        let reach = (shape.radius() * scale * 1.05 + 1.5).ceil() as i64;
         let (u0, u1) = ((c.x as i64 - reach).max(0), (c.x as i64 + reach).min(w - 1));
         let (v0, v1) = ((c.y as i64 - reach).max(0), (c.y as i64 + reach).min(h - 1));
-        for v in v0..=v1 {
-            for u in u0..=u1 {
-                let i = (v * w + u) as usize;
-                let [x, y] = self.field_of_pixel[i];
-                if x.is_nan() {
-                    continue;
+        Some((u0, u1, v0, v1, scale))
+    }
+
+    /// Paints `shape` (a signed distance in mm, negative inside), blending over a pixel's
+    /// width at the edge; returns the rectangle of pixels it may have changed.
+    ///
+    /// Every pixel gets exactly the per-pixel formula of [`Renderer::paint_pixel`]; the
+    /// tiles only spare the work where its answer is known: a tile whose field box lies
+    /// wholly outside the shape by more than half a pixel (and a millimetre to spare for
+    /// rounding) is left alone, and one wholly inside by as much is blended at full cover
+    /// without evaluating the distance.
+    fn paint(&self, frame: &mut CameraFrame, shape: Shape, colour: [u8; 3]) -> Option<[usize; 4]> {
+        let (u0, u1, v0, v1, scale) = self.extent(&shape)?;
+        if u0 > u1 || v0 > v1 {
+            return None;
+        }
+        let w = frame.width as usize;
+        let margin = 0.5 / scale + 1.0;
+        let (outside, inside) = shape.radii(margin);
+        let c = shape.centre();
+        // Non-finite geometry (never in a match) takes the per-pixel way everywhere.
+        let tiled = c.x.is_finite() && c.y.is_finite() && outside.is_finite() && !inside.is_nan();
+        let (u0, u1, v0, v1) = (u0 as usize, u1 as usize, v0 as usize, v1 as usize);
+        for tv in v0 / TILE..=v1 / TILE {
+            for tu in u0 / TILE..=u1 / TILE {
+                let mut full = false;
+                if tiled {
+                    let [x0, x1, y0, y1] = self.tiles[tv * self.tiles_wide + tu].map(f64::from);
+                    let near = (x0 - c.x)
+                        .max(c.x - x1)
+                        .max(0.0)
+                        .hypot((y0 - c.y).max(c.y - y1).max(0.0));
+                    if !(near < outside) {
+                        continue;
+                    }
+                    let far = (x0 - c.x)
+                        .abs()
+                        .max((x1 - c.x).abs())
+                        .hypot((y0 - c.y).abs().max((y1 - c.y).abs()));
+                    full = far <= inside;
                 }
-                let d_px = distance(Vec2::new(x as f64, y as f64)) * scale;
-                let cover = (0.5 - d_px).clamp(0.0, 1.0) as f32;
-                if cover <= 0.0 {
-                    continue;
-                }
-                let g = self.gain[i];
-                for (px, c) in frame.rgb[i * 3..i * 3 + 3].iter_mut().zip(colour) {
-                    let (old, new) = (*px as f32, c as f32 * g);
-                    // (The float-to-int cast saturates at 0 and 255.)
-                    *px = (old + (new - old) * cover + 0.5) as u8;
+                for v in (tv * TILE).max(v0)..=(tv * TILE + TILE - 1).min(v1) {
+                    for u in (tu * TILE).max(u0)..=(tu * TILE + TILE - 1).min(u1) {
+                        let i = v * w + u;
+                        if full {
+                            if !self.field_of_pixel[i][0].is_nan() {
+                                self.blend(frame, i, colour, 1.0);
+                            }
+                        } else {
+                            self.paint_pixel(frame, i, &shape, scale, colour);
+                        }
+                    }
                 }
             }
         }
-        (u0 <= u1 && v0 <= v1).then_some([u0 as usize, u1 as usize, v0 as usize, v1 as usize])
+        Some([u0, u1, v0, v1])
+    }
+
+    /// The soft-edged shape at pixel `i`: the one formula every painted pixel follows.
+    #[inline]
+    fn paint_pixel(
+        &self,
+        frame: &mut CameraFrame,
+        i: usize,
+        shape: &Shape,
+        scale: f64,
+        colour: [u8; 3],
+    ) {
+        let [x, y] = self.field_of_pixel[i];
+        if x.is_nan() {
+            return;
+        }
+        let d_px = shape.distance(Vec2::new(x as f64, y as f64)) * scale;
+        let cover = (0.5 - d_px).clamp(0.0, 1.0) as f32;
+        if cover <= 0.0 {
+            return;
+        }
+        self.blend(frame, i, colour, cover);
+    }
+
+    #[inline]
+    fn blend(&self, frame: &mut CameraFrame, i: usize, colour: [u8; 3], cover: f32) {
+        let g = self.gain[i];
+        for (px, c) in frame.rgb[i * 3..i * 3 + 3].iter_mut().zip(colour) {
+            let (old, new) = (*px as f32, c as f32 * g);
+            // (The float-to-int cast saturates at 0 and 255.)
+            *px = (old + (new - old) * cover + 0.5) as u8;
+        }
     }
 
     fn paint_specks(&mut self, frame: &mut CameraFrame, painted: &mut Vec<[usize; 4]>) {
@@ -330,26 +433,113 @@ impl Renderer {
         }
     }
 
-    /// `image` with the sensor noise added: one pass that reads the image and a slice of
-    /// the noise texture from a random offset, and writes the frame.
-    fn with_sensor_noise(&mut self, image: &[u8]) -> Vec<u8> {
+    /// `image` with the sensor noise added, into `out`: one pass that reads the image and
+    /// a slice of the noise texture from a random offset, and writes the frame.
+    fn with_sensor_noise(&mut self, image: &[u8], mut out: Vec<u8>) -> Vec<u8> {
         let n = image.len();
         let offset = self.rng.random_range(0..=(self.noise_texture.len() - n));
-        let mut out = Vec::with_capacity(n);
-        // Saturating u8 + i8 as a signed saturating add around 128, which vectorises:
-        // clamp(p + z, 0, 255) = clamp((p - 128) + z, -128, 127) + 128.
-        out.extend(
-            image
-                .iter()
-                .zip(&self.noise_texture[offset..offset + n])
-                .map(|(&p, &z)| (((p ^ 0x80) as i8).saturating_add(z) as u8) ^ 0x80),
-        );
+        let noise = &self.noise_texture[offset..offset + n];
+        out.clear();
+        out.reserve(n);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2 (checked just above).
+            unsafe { add_noise_avx2(image, noise, &mut out) };
+            return out;
+        }
+        add_noise(image, noise, &mut out);
         out
     }
 
     /// A fresh generator state, for a renderer that must replay.
     pub fn reseed(&mut self, seed: u64) {
         self.rng = ChaCha8Rng::seed_from_u64(seed);
+    }
+}
+
+/// Appends `image + noise` to `out`, saturating at 0 and 255.
+#[inline(always)]
+fn add_noise(image: &[u8], noise: &[i8], out: &mut Vec<u8>) {
+    // Saturating u8 + i8 as a signed saturating add around 128, which vectorises:
+    // clamp(p + z, 0, 255) = clamp((p - 128) + z, -128, 127) + 128.
+    out.extend(
+        image
+            .iter()
+            .zip(noise)
+            .map(|(&p, &z)| (((p ^ 0x80) as i8).saturating_add(z) as u8) ^ 0x80),
+    );
+}
+
+/// [`add_noise`] compiled for AVX2 (32 bytes a step instead of SSE2's 16): the same
+/// scalar code, so the same bytes.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn add_noise_avx2(image: &[u8], noise: &[i8], out: &mut Vec<u8>) {
+    add_noise(image, noise, out);
+}
+
+/// Pixels a side of the blocks whose field boxes let `paint` skip work.
+const TILE: usize = 8;
+
+/// A shape the renderer paints, by its signed distance in mm (negative inside).
+#[derive(Debug, Clone, Copy)]
+enum Shape {
+    Disc {
+        centre: Vec2,
+        r: f64,
+    },
+    /// A robot's top: half extents `hx` along `ahead` and `hy` along `left` (unit vectors).
+    Rect {
+        centre: Vec2,
+        ahead: Vec2,
+        left: Vec2,
+        hx: f64,
+        hy: f64,
+    },
+}
+
+impl Shape {
+    fn centre(&self) -> Vec2 {
+        match *self {
+            Shape::Disc { centre, .. } | Shape::Rect { centre, .. } => centre,
+        }
+    }
+
+    /// The radius about the centre that holds the whole shape.
+    fn radius(&self) -> f64 {
+        match *self {
+            Shape::Disc { r, .. } => r,
+            Shape::Rect { hx, hy, .. } => hx.hypot(hy),
+        }
+    }
+
+    #[inline]
+    fn distance(&self, p: Vec2) -> f64 {
+        match *self {
+            Shape::Disc { centre, r } => (p - centre).norm() - r,
+            Shape::Rect {
+                centre,
+                ahead,
+                left,
+                hx,
+                hy,
+            } => {
+                let d = p - centre;
+                let (x, y) = (d.dot(&ahead).abs() - hx, d.dot(&left).abs() - hy);
+                x.max(y)
+            }
+        }
+    }
+
+    /// Radii about the centre: at least the first away, the distance is at least
+    /// `margin`; within the second, it is at most `-margin`.
+    fn radii(&self, margin: f64) -> (f64, f64) {
+        match *self {
+            Shape::Disc { r, .. } => (r + margin, r - margin),
+            // Outside: |x| - hx < m and |y| - hy < m put p within hypot(hx + m, hy + m).
+            // Inside: max(|x| - hx, |y| - hy) <= |p| - min(hx, hy).
+            Shape::Rect { hx, hy, .. } => ((hx + margin).hypot(hy + margin), hx.min(hy) - margin),
+        }
     }
 }
 
@@ -408,6 +598,72 @@ mod tests {
     use super::*;
     use field::FieldProfile;
 
+    /// The renderer's original painter, kept as the reference: the distance at every
+    /// pixel of the shape's square, through closures.
+    fn plain_paint(
+        r: &Renderer,
+        frame: &mut CameraFrame,
+        centre: Vec2,
+        radius: f64,
+        distance: impl Fn(Vec2) -> f64,
+        colour: [u8; 3],
+    ) {
+        let (w, h) = (frame.width as i64, frame.height as i64);
+        let cal = &r.calibration;
+        let scale = cal.scale_at(centre).max(1e-6);
+        let Some(c) = cal.field_to_pixel(centre) else {
+            return;
+        };
+        let reach = (radius * scale * 1.05 + 1.5).ceil() as i64;
+        let (u0, u1) = ((c.x as i64 - reach).max(0), (c.x as i64 + reach).min(w - 1));
+        let (v0, v1) = ((c.y as i64 - reach).max(0), (c.y as i64 + reach).min(h - 1));
+        for v in v0..=v1 {
+            for u in u0..=u1 {
+                let i = (v * w + u) as usize;
+                let [x, y] = r.field_of_pixel[i];
+                if x.is_nan() {
+                    continue;
+                }
+                let d_px = distance(Vec2::new(x as f64, y as f64)) * scale;
+                let cover = (0.5 - d_px).clamp(0.0, 1.0) as f32;
+                if cover <= 0.0 {
+                    continue;
+                }
+                let g = r.gain[i];
+                for (px, c) in frame.rgb[i * 3..i * 3 + 3].iter_mut().zip(colour) {
+                    let (old, new) = (*px as f32, c as f32 * g);
+                    *px = (old + (new - old) * cover + 0.5) as u8;
+                }
+            }
+        }
+    }
+
+    fn plain_paint_robot(r: &Renderer, frame: &mut CameraFrame, robot: &RobotState) {
+        let pose = robot.pose;
+        let (hx, hy) = (robot.frame.length() / 2.0, robot.frame.width() / 2.0);
+        let ahead = unit(pose.heading);
+        let left = Vec2::new(-ahead.y, ahead.x);
+        let c = pose.position;
+        let top = move |p: Vec2| {
+            let d = p - c;
+            let (x, y) = (d.dot(&ahead).abs() - hx, d.dot(&left).abs() - hy);
+            x.max(y)
+        };
+        plain_paint(r, frame, c, hx.hypot(hy), top, r.palette.robot_top);
+        let team = match robot.id.team {
+            TeamColor::Blue => r.palette.blue,
+            TeamColor::Yellow => r.palette.yellow,
+        };
+        let tr = r.markers.team_circle_diameter / 2.0;
+        plain_paint(r, frame, c, tr, move |p| (p - c).norm() - tr, team);
+        if r.patches_on_both_teams || robot.id.team == TeamColor::Blue {
+            let patch = c + ahead * r.markers.patch_offset;
+            let pr = r.markers.patch_diameter / 2.0;
+            let pink = r.palette.pink;
+            plain_paint(r, frame, patch, pr, move |p| (p - patch).norm() - pr, pink);
+        }
+    }
+
     #[test]
     fn frames_are_the_static_scene_painted_and_noised_with_nothing_left_behind() {
         let profile = FieldProfile::Robocup97.profile();
@@ -426,11 +682,18 @@ mod tests {
             };
             let mut sink = Vec::new();
             for robot in &state.robots {
-                renderer.paint_robot(&mut plain, robot, &mut sink);
+                plain_paint_robot(&renderer, &mut plain, robot);
             }
             let (ball, r) = (state.ball.position, renderer.ball_radius);
             let colour = renderer.palette.ball;
-            renderer.paint(&mut plain, ball, r, |p| (p - ball).norm() - r, colour);
+            plain_paint(
+                &renderer,
+                &mut plain,
+                ball,
+                r,
+                |p| (p - ball).norm() - r,
+                colour,
+            );
             std::mem::swap(&mut renderer.rng, &mut reference_rng);
             renderer.paint_specks(&mut plain, &mut sink);
             let n = plain.rgb.len();
@@ -443,6 +706,60 @@ mod tests {
             std::mem::swap(&mut renderer.rng, &mut reference_rng);
             assert!(plain == frame, "frame {k}");
             assert!(frame.rgb != renderer.background);
+        }
+    }
+
+    #[test]
+    fn the_tiled_painter_matches_the_per_pixel_formula_everywhere() {
+        let profile = FieldProfile::Robocup97.profile();
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        // The default camera, and a turned, tilted, distorted one.
+        let mut turned = Calibration::default().perturbed(0.3, 1.4, 2e-4);
+        turned.k1 = -0.15;
+        for calibration in [Calibration::default(), turned] {
+            let renderer = Renderer::new(&profile, calibration, CameraNoise::default(), 5);
+            let (w, h) = (calibration.width, calibration.height);
+            let blank = CameraFrame {
+                t: 0.0,
+                width: w,
+                height: h,
+                rgb: renderer.background.clone(),
+            };
+            let (mut fast, mut plain) = (blank.clone(), blank.clone());
+            for k in 0..400 {
+                // Anywhere over the image and beyond its edges, any heading and size.
+                let at = Vec2::new(
+                    rng.random_range(-1900.0..1900.0),
+                    rng.random_range(-1300.0..1300.0),
+                );
+                let heading = rng.random_range(-4.0..4.0);
+                let colour = [rng.random(), rng.random(), rng.random()];
+                let (ahead, r) = (unit(heading), rng.random_range(0.5..120.0));
+                let left = Vec2::new(-ahead.y, ahead.x);
+                let (hx, hy) = (rng.random_range(1.0..90.0), rng.random_range(1.0..90.0));
+                if k % 2 == 0 {
+                    let disc = |p: Vec2| (p - at).norm() - r;
+                    plain_paint(&renderer, &mut plain, at, r, disc, colour);
+                    renderer.paint(&mut fast, Shape::Disc { centre: at, r }, colour);
+                } else {
+                    let top = |p: Vec2| {
+                        let d = p - at;
+                        let (x, y) = (d.dot(&ahead).abs() - hx, d.dot(&left).abs() - hy);
+                        x.max(y)
+                    };
+                    plain_paint(&renderer, &mut plain, at, hx.hypot(hy), top, colour);
+                    let shape = Shape::Rect {
+                        centre: at,
+                        ahead,
+                        left,
+                        hx,
+                        hy,
+                    };
+                    renderer.paint(&mut fast, shape, colour);
+                }
+                assert!(fast == plain, "shape {k}");
+            }
+            assert!(fast != blank);
         }
     }
 }

@@ -105,11 +105,34 @@ impl ColorTable {
     /// any is not 0.
     pub fn classify_row(&self, rgb: &[u8], codes: &mut [u8]) -> bool {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("ssse3") && self.boxes.len() <= 4 {
-            // SAFETY: the processor has SSSE3 (checked just above).
-            return unsafe { x86::classify_row(self, rgb, codes) };
+        if self.boxes.len() <= 4 {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the processor has AVX2 (checked just above).
+                return unsafe { x86::classify_row_avx2(self, rgb, codes) };
+            }
+            if std::arch::is_x86_feature_detected!("ssse3") {
+                // SAFETY: the processor has SSSE3 (checked just above).
+                return unsafe { x86::classify_row(self, rgb, codes) };
+            }
         }
         self.classify_row_scalar(rgb, codes)
+    }
+
+    /// [`ColorTable::classify_row`] without SIMD, pixel by pixel through the table.
+    pub fn classify_row_portable(&self, rgb: &[u8], codes: &mut [u8]) -> bool {
+        self.classify_row_scalar(rgb, codes)
+    }
+
+    /// [`ColorTable::classify_row`] with SSSE3 (16 pixels a step) even where AVX2 is
+    /// available, or None when the processor lacks it: for tests and benchmarks.
+    pub fn classify_row_ssse3(&self, rgb: &[u8], codes: &mut [u8]) -> Option<bool> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("ssse3") && self.boxes.len() <= 4 {
+            // SAFETY: the processor has SSSE3 (checked just above).
+            return Some(unsafe { x86::classify_row(self, rgb, codes) });
+        }
+        let _ = (rgb, codes);
+        None
     }
 
     fn classify_row_scalar(&self, rgb: &[u8], codes: &mut [u8]) -> bool {
@@ -119,6 +142,23 @@ impl ColorTable {
             any |= *code;
         }
         any != 0
+    }
+
+    /// Writes the table's code of each pixel `i` of `rgb` whose bit `i` is set in `inside`
+    /// into `codes[i]` (the others stay as they are: outside every box, the table says
+    /// none); returns their codes or-ed.
+    #[inline]
+    fn codes_of(&self, mut inside: u32, rgb: &[u8], codes: &mut [u8]) -> u8 {
+        let mut any = 0;
+        while inside != 0 {
+            let i = inside.trailing_zeros() as usize;
+            if let (Some(p), Some(code)) = (rgb.get(i * 3..i * 3 + 3), codes.get_mut(i)) {
+                *code = self.code(p[0], p[1], p[2]);
+                any |= *code;
+            }
+            inside &= inside - 1;
+        }
+        any
     }
 
     /// The class code of one pixel (0: none).
@@ -222,6 +262,89 @@ mod x86 {
         }
     }
 
+    /// [`classify_row`] 32 pixels a step: each 256-bit register holds two groups of 16
+    /// pixels, one a lane, so the SSSE3 shuffles deinterleave both at once. The boxes are
+    /// tested as `(x - lo) mod 256 <= hi - lo`, and always four (the last repeated).
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn classify_row_avx2(
+        table: &ColorTable,
+        rgb: &[u8],
+        codes: &mut [u8],
+    ) -> bool {
+        let n = codes.len().min(rgb.len() / 3);
+        let Some(&last) = table.boxes.last() else {
+            // No class has a table entry: every pixel is none.
+            codes[..n].fill(0);
+            return false;
+        };
+        // SAFETY: plain AVX2 arithmetic; every load is from a checked slice of 16 bytes.
+        unsafe {
+            let load2 = |a: &[u8; 16], b: &[u8; 16]| {
+                _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(load(a)), load(b))
+            };
+            let mut masks = [[_mm256_setzero_si256(); 3]; 3];
+            for (c, row) in masks.iter_mut().enumerate() {
+                for (p, m) in row.iter_mut().enumerate() {
+                    *m = load2(&MASKS[c][p], &MASKS[c][p]);
+                }
+            }
+            let splat = |v: u8| _mm256_set1_epi8(v as i8);
+            let mut lo = [[_mm256_setzero_si256(); 3]; 4];
+            let mut width = lo;
+            for k in 0..4 {
+                let (l, h) = table.boxes.get(k).copied().unwrap_or(last);
+                for c in 0..3 {
+                    lo[k][c] = splat(l[c]);
+                    width[k][c] = splat(h[c].wrapping_sub(l[c]));
+                }
+            }
+            let zero = _mm256_setzero_si256();
+            let mut any = 0u8;
+            let mut u = 0;
+            while u + 32 <= n {
+                let px = &rgb[u * 3..u * 3 + 96];
+                let part = |p: usize| -> &[u8; 16] {
+                    px[p * 16..p * 16 + 16].try_into().unwrap_or(&[0; 16])
+                };
+                let parts = [
+                    load2(part(0), part(3)),
+                    load2(part(1), part(4)),
+                    load2(part(2), part(5)),
+                ];
+                let channel = |c: usize| {
+                    _mm256_or_si256(
+                        _mm256_or_si256(
+                            _mm256_shuffle_epi8(parts[0], masks[c][0]),
+                            _mm256_shuffle_epi8(parts[1], masks[c][1]),
+                        ),
+                        _mm256_shuffle_epi8(parts[2], masks[c][2]),
+                    )
+                };
+                let rgb3 = [channel(0), channel(1), channel(2)];
+                // All ones in every lane whose pixel lies in box k.
+                let within = |k: usize| {
+                    let off = |c: usize| {
+                        _mm256_subs_epu8(_mm256_sub_epi8(rgb3[c], lo[k][c]), width[k][c])
+                    };
+                    _mm256_cmpeq_epi8(
+                        _mm256_or_si256(_mm256_or_si256(off(0), off(1)), off(2)),
+                        zero,
+                    )
+                };
+                let inside = _mm256_or_si256(
+                    _mm256_or_si256(within(0), within(1)),
+                    _mm256_or_si256(within(2), within(3)),
+                );
+                let chunk = &mut codes[u..u + 32];
+                chunk.fill(0);
+                any |= table.codes_of(_mm256_movemask_epi8(inside) as u32, px, chunk);
+                u += 32;
+            }
+            let tail = classify_row(table, &rgb[u * 3..n * 3], &mut codes[u..n]);
+            any != 0 || tail
+        }
+    }
+
     #[target_feature(enable = "ssse3")]
     pub(super) unsafe fn classify_row(table: &ColorTable, rgb: &[u8], codes: &mut [u8]) -> bool {
         let n = codes.len().min(rgb.len() / 3);
@@ -254,15 +377,8 @@ mod x86 {
                     inside = _mm_or_si128(inside, _mm_cmpeq_epi8(out, zero));
                 }
                 let chunk = &mut codes[u..u + 16];
-                if _mm_movemask_epi8(inside) == 0 {
-                    chunk.fill(0);
-                } else {
-                    for (i, code) in chunk.iter_mut().enumerate() {
-                        let p = &rgb[(u + i) * 3..(u + i) * 3 + 3];
-                        *code = table.code(p[0], p[1], p[2]);
-                        any |= *code;
-                    }
-                }
+                chunk.fill(0);
+                any |= table.codes_of(_mm_movemask_epi8(inside) as u32, &rgb[u * 3..], chunk);
                 u += 16;
             }
             let tail = table.classify_row_scalar(&rgb[u * 3..n * 3], &mut codes[u..n]);
@@ -321,5 +437,60 @@ mod tests {
                 assert_eq!(any, want.iter().any(|&c| c != 0));
             }
         }
+    }
+
+    /// Every path against the table on random pixels and on pixels at and around every
+    /// box's bounds (where the SIMD box tests could be off by one).
+    #[test]
+    fn every_path_agrees_with_the_table_on_random_and_edge_pixels() {
+        let table = ColorTable::new(&VisionConfig::default().color_boxes());
+        assert_eq!(table.boxes.len(), 4);
+        // A small deterministic generator (xorshift): no dependency for a unit test.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut rgb: Vec<u8> = (0..3 * 5000).map(|_| next() as u8).collect();
+        for &(lo, hi) in &table.boxes {
+            for _ in 0..3000 {
+                for c in 0..3 {
+                    let edges = [
+                        lo[c].saturating_sub(1),
+                        lo[c],
+                        hi[c],
+                        hi[c].saturating_add(1),
+                    ];
+                    let inner = lo[c] as u64 + next() % (hi[c] - lo[c] + 1) as u64;
+                    let pick = next() as usize % 5;
+                    rgb.push(edges.get(pick).copied().unwrap_or(inner as u8));
+                }
+            }
+        }
+        let mut coloured = 0;
+        for len in [1usize, 16, 31, 32, 33, 95, 640, 1001] {
+            for row in rgb.chunks_exact(len * 3) {
+                let want: Vec<u8> = row
+                    .chunks_exact(3)
+                    .map(|p| table.code(p[0], p[1], p[2]))
+                    .collect();
+                let any = want.iter().any(|&c| c != 0);
+                coloured += want.iter().filter(|&&c| c != 0).count();
+                let mut codes = vec![9u8; len];
+                assert_eq!(table.classify_row(row, &mut codes), any);
+                assert_eq!(codes, want, "dispatched, {len}");
+                let mut codes = vec![9u8; len];
+                assert_eq!(table.classify_row_portable(row, &mut codes), any);
+                assert_eq!(codes, want, "portable, {len}");
+                let mut codes = vec![9u8; len];
+                if let Some(found) = table.classify_row_ssse3(row, &mut codes) {
+                    assert_eq!(found, any);
+                    assert_eq!(codes, want, "ssse3, {len}");
+                }
+            }
+        }
+        assert!(coloured > 1000, "{coloured}");
     }
 }
