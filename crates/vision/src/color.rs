@@ -70,6 +70,10 @@ pub struct ColorTable {
     /// For each class that has table entries, the RGB box (bytes, bounds included) that
     /// holds every pixel the table gives that class: outside all of them, a pixel is none.
     boxes: Vec<([u8; 3], [u8; 3])>,
+    /// Those boxes rounded out to sixteen levels, as one table a channel indexed by the
+    /// value's high four bits: bit k set where box k reaches into those sixteen levels.
+    /// A pixel whose three entries share no bit is outside every box.
+    coarse: [[u8; 16]; 3],
 }
 
 const BITS: u32 = 5;
@@ -98,22 +102,33 @@ impl ColorTable {
             }
         }
         let boxes = rgb_boxes(&codes);
-        ColorTable { codes, boxes }
+        let mut coarse = [[0u8; 16]; 3];
+        for (k, (lo, hi)) in boxes.iter().enumerate().take(8) {
+            for (c, levels) in coarse.iter_mut().enumerate() {
+                for bit in &mut levels[(lo[c] >> 4) as usize..=(hi[c] >> 4) as usize] {
+                    *bit |= 1 << k;
+                }
+            }
+        }
+        ColorTable {
+            codes,
+            boxes,
+            coarse,
+        }
     }
 
     /// The class codes of a row of RGB pixels, into `codes` (one per pixel); true when
     /// any is not 0.
     pub fn classify_row(&self, rgb: &[u8], codes: &mut [u8]) -> bool {
         #[cfg(target_arch = "x86_64")]
-        if self.boxes.len() <= 4 {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the processor has AVX2 (checked just above).
-                return unsafe { x86::classify_row_avx2(self, rgb, codes) };
-            }
-            if std::arch::is_x86_feature_detected!("ssse3") {
-                // SAFETY: the processor has SSSE3 (checked just above).
-                return unsafe { x86::classify_row(self, rgb, codes) };
-            }
+        if self.boxes.len() <= 8 && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2 (checked just above).
+            return unsafe { x86::classify_row_avx2(self, rgb, codes) };
+        }
+        #[cfg(target_arch = "x86_64")]
+        if self.boxes.len() <= 4 && std::arch::is_x86_feature_detected!("ssse3") {
+            // SAFETY: the processor has SSSE3 (checked just above).
+            return unsafe { x86::classify_row(self, rgb, codes) };
         }
         self.classify_row_scalar(rgb, codes)
     }
@@ -263,8 +278,8 @@ mod x86 {
     }
 
     /// [`classify_row`] 32 pixels a step: each 256-bit register holds two groups of 16
-    /// pixels, one a lane, so the SSSE3 shuffles deinterleave both at once. The boxes are
-    /// tested as `(x - lo) mod 256 <= hi - lo`, and always four (the last repeated).
+    /// pixels, one a lane, so the SSSE3 shuffles deinterleave both at once. The test is
+    /// the coarse boxes (three nibble-indexed shuffles and two ands), up to eight of them.
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn classify_row_avx2(
         table: &ColorTable,
@@ -272,11 +287,6 @@ mod x86 {
         codes: &mut [u8],
     ) -> bool {
         let n = codes.len().min(rgb.len() / 3);
-        let Some(&last) = table.boxes.last() else {
-            // No class has a table entry: every pixel is none.
-            codes[..n].fill(0);
-            return false;
-        };
         // SAFETY: plain AVX2 arithmetic; every load is from a checked slice of 16 bytes.
         unsafe {
             let load2 = |a: &[u8; 16], b: &[u8; 16]| {
@@ -288,16 +298,8 @@ mod x86 {
                     *m = load2(&MASKS[c][p], &MASKS[c][p]);
                 }
             }
-            let splat = |v: u8| _mm256_set1_epi8(v as i8);
-            let mut lo = [[_mm256_setzero_si256(); 3]; 4];
-            let mut width = lo;
-            for k in 0..4 {
-                let (l, h) = table.boxes.get(k).copied().unwrap_or(last);
-                for c in 0..3 {
-                    lo[k][c] = splat(l[c]);
-                    width[k][c] = splat(h[c].wrapping_sub(l[c]));
-                }
-            }
+            let coarse = table.coarse.map(|levels| load2(&levels, &levels));
+            let low_nibble = _mm256_set1_epi8(0x0f);
             let zero = _mm256_setzero_si256();
             let mut any = 0u8;
             let mut u = 0;
@@ -311,36 +313,29 @@ mod x86 {
                     load2(part(1), part(4)),
                     load2(part(2), part(5)),
                 ];
-                let channel = |c: usize| {
-                    _mm256_or_si256(
+                // Channel c of the 32 pixels, looked up in its coarse table.
+                let boxes_of = |c: usize| {
+                    let channel = _mm256_or_si256(
                         _mm256_or_si256(
                             _mm256_shuffle_epi8(parts[0], masks[c][0]),
                             _mm256_shuffle_epi8(parts[1], masks[c][1]),
                         ),
                         _mm256_shuffle_epi8(parts[2], masks[c][2]),
-                    )
+                    );
+                    let high = _mm256_and_si256(_mm256_srli_epi16::<4>(channel), low_nibble);
+                    _mm256_shuffle_epi8(coarse[c], high)
                 };
-                let rgb3 = [channel(0), channel(1), channel(2)];
-                // All ones in every lane whose pixel lies in box k.
-                let within = |k: usize| {
-                    let off = |c: usize| {
-                        _mm256_subs_epu8(_mm256_sub_epi8(rgb3[c], lo[k][c]), width[k][c])
-                    };
-                    _mm256_cmpeq_epi8(
-                        _mm256_or_si256(_mm256_or_si256(off(0), off(1)), off(2)),
-                        zero,
-                    )
-                };
-                let inside = _mm256_or_si256(
-                    _mm256_or_si256(within(0), within(1)),
-                    _mm256_or_si256(within(2), within(3)),
-                );
+                let shared =
+                    _mm256_and_si256(_mm256_and_si256(boxes_of(0), boxes_of(1)), boxes_of(2));
+                let outside = _mm256_movemask_epi8(_mm256_cmpeq_epi8(shared, zero)) as u32;
                 let chunk = &mut codes[u..u + 32];
                 chunk.fill(0);
-                any |= table.codes_of(_mm256_movemask_epi8(inside) as u32, px, chunk);
+                if outside != u32::MAX {
+                    any |= table.codes_of(!outside, px, chunk);
+                }
                 u += 32;
             }
-            let tail = classify_row(table, &rgb[u * 3..n * 3], &mut codes[u..n]);
+            let tail = table.classify_row_scalar(&rgb[u * 3..n * 3], &mut codes[u..n]);
             any != 0 || tail
         }
     }
