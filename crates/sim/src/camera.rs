@@ -64,6 +64,8 @@ pub struct Renderer {
     /// For each `TILE` x `TILE` block of pixels (row-major, `tiles_wide` a row), the field
     /// box of its pixel centres: [min x, max x, min y, max y] (infinite when it has none).
     tiles: Vec<[f32; 4]>,
+    /// For each tile: every one of its pixels has a field point.
+    tile_complete: Vec<bool>,
     tiles_wide: usize,
     /// Brightness gain of every pixel.
     gain: Vec<f32>,
@@ -130,11 +132,14 @@ impl Renderer {
             ];
             tiles_wide * h.div_ceil(TILE)
         ];
+        let mut tile_complete = vec![true; tiles.len()];
         for (i, &[x, y]) in field_of_pixel.iter().enumerate() {
+            let tile = (i / w / TILE) * tiles_wide + (i % w) / TILE;
             if x.is_nan() || y.is_nan() {
+                tile_complete[tile] = false;
                 continue;
             }
-            let t = &mut tiles[(i / w / TILE) * tiles_wide + (i % w) / TILE];
+            let t = &mut tiles[tile];
             *t = [t[0].min(x), t[1].max(x), t[2].min(y), t[3].max(y)];
         }
         let palette = Palette::default();
@@ -160,6 +165,7 @@ impl Renderer {
             noise,
             field_of_pixel,
             tiles,
+            tile_complete,
             tiles_wide,
             gain,
             canvas: background.clone(),
@@ -325,31 +331,33 @@ impl Renderer {
         }
         let w = frame.width as usize;
         let margin = 0.5 / scale + 1.0;
-        let (outside, inside) = shape.radii(margin);
-        let c = shape.centre();
         // Non-finite geometry (never in a match) takes the per-pixel way everywhere.
-        let tiled = c.x.is_finite() && c.y.is_finite() && outside.is_finite() && !inside.is_nan();
+        let tiled = margin.is_finite() && shape.is_finite();
         let (u0, u1, v0, v1) = (u0 as usize, u1 as usize, v0 as usize, v1 as usize);
         for tv in v0 / TILE..=v1 / TILE {
             for tu in u0 / TILE..=u1 / TILE {
-                let mut full = false;
-                if tiled {
-                    let [x0, x1, y0, y1] = self.tiles[tv * self.tiles_wide + tu].map(f64::from);
-                    let near = (x0 - c.x)
-                        .max(c.x - x1)
-                        .max(0.0)
-                        .hypot((y0 - c.y).max(c.y - y1).max(0.0));
-                    if !(near < outside) {
-                        continue;
+                let full = match tiled {
+                    true => {
+                        let field_box = self.tiles[tv * self.tiles_wide + tu].map(f64::from);
+                        match shape.over_box(field_box, margin) {
+                            Some(full) => full,
+                            None => continue,
+                        }
                     }
-                    let far = (x0 - c.x)
-                        .abs()
-                        .max((x1 - c.x).abs())
-                        .hypot((y0 - c.y).abs().max((y1 - c.y).abs()));
-                    full = far <= inside;
+                    false => false,
+                };
+                let (ua, ub) = (tu * TILE, tu * TILE + TILE - 1);
+                if full && ua >= u0 && ub <= u1 && self.tile_complete[tv * self.tiles_wide + tu] {
+                    // Whole rows of four pixels at full cover: four at once.
+                    for v in (tv * TILE).max(v0)..=(tv * TILE + TILE - 1).min(v1) {
+                        let i = v * w + ua;
+                        let gains = &self.gain[i..i + TILE];
+                        blend4(&mut frame.rgb[i * 3..i * 3 + 12], gains, colour, 1.0);
+                    }
+                    continue;
                 }
                 for v in (tv * TILE).max(v0)..=(tv * TILE + TILE - 1).min(v1) {
-                    for u in (tu * TILE).max(u0)..=(tu * TILE + TILE - 1).min(u1) {
+                    for u in ua.max(u0)..=ub.min(u1) {
                         let i = v * w + u;
                         if full {
                             if !self.field_of_pixel[i][0].is_nan() {
@@ -389,12 +397,12 @@ impl Renderer {
 
     #[inline]
     fn blend(&self, frame: &mut CameraFrame, i: usize, colour: [u8; 3], cover: f32) {
-        let g = self.gain[i];
-        for (px, c) in frame.rgb[i * 3..i * 3 + 3].iter_mut().zip(colour) {
-            let (old, new) = (*px as f32, c as f32 * g);
-            // (The float-to-int cast saturates at 0 and 255.)
-            *px = (old + (new - old) * cover + 0.5) as u8;
-        }
+        blend1(
+            &mut frame.rgb[i * 3..i * 3 + 3],
+            self.gain[i],
+            colour,
+            cover,
+        );
     }
 
     fn paint_specks(&mut self, frame: &mut CameraFrame, painted: &mut Vec<[usize; 4]>) {
@@ -478,8 +486,100 @@ unsafe fn add_noise_avx2(image: &[u8], noise: &[i8], out: &mut Vec<u8>) {
     add_noise(image, noise, out);
 }
 
+/// Blends `colour`, lit by `gain`, over one RGB pixel at `cover` (0 to 1).
+#[inline]
+fn blend1(px: &mut [u8], gain: f32, colour: [u8; 3], cover: f32) {
+    for (px, c) in px.iter_mut().zip(colour) {
+        let (old, new) = (*px as f32, c as f32 * gain);
+        // (The float-to-int cast saturates at 0 and 255.)
+        *px = (old + (new - old) * cover + 0.5) as u8;
+    }
+}
+
+/// [`blend1`] on four consecutive pixels (`px`: 12 bytes, `gains`: 4).
+#[inline]
+fn blend4(px: &mut [u8], gains: &[f32], colour: [u8; 3], cover: f32) {
+    #[cfg(target_arch = "x86_64")]
+    if let (Ok(px), Ok(gains)) = (px.try_into(), gains.try_into()) {
+        sse2::blend4(px, gains, colour, cover);
+        return;
+    }
+    blend4_portable(px, gains, colour, cover);
+}
+
+fn blend4_portable(px: &mut [u8], gains: &[f32], colour: [u8; 3], cover: f32) {
+    for (px, &g) in px.chunks_exact_mut(3).zip(gains) {
+        blend1(px, g, colour, cover);
+    }
+}
+
+/// SSE2 is part of x86_64 itself: no run-time detection needed.
+#[cfg(target_arch = "x86_64")]
+mod sse2 {
+    use std::arch::x86_64::*;
+
+    /// [`super::blend1`] on four pixels, lane by lane the same IEEE operations in the same
+    /// order (no fused multiply-add), and the cast's saturation as max (NaN to 0), min and
+    /// truncation: the same bytes.
+    #[inline]
+    pub(super) fn blend4(px: &mut [u8; 12], gains: &[f32; 4], colour: [u8; 3], cover: f32) {
+        let [r, g, b] = colour.map(|c| c as f32);
+        let lo = u64::from_le_bytes([px[0], px[1], px[2], px[3], px[4], px[5], px[6], px[7]]);
+        let hi = u32::from_le_bytes([px[8], px[9], px[10], px[11]]);
+        // SAFETY: SSE2 is always present on x86_64; the loads and stores go through
+        // plain integers and arrays.
+        let out = unsafe {
+            let bytes = _mm_set_epi64x(hi as i64, lo as i64);
+            let zero = _mm_setzero_si128();
+            let (w0, w1) = (
+                _mm_unpacklo_epi8(bytes, zero),
+                _mm_unpackhi_epi8(bytes, zero),
+            );
+            let old = [
+                _mm_cvtepi32_ps(_mm_unpacklo_epi16(w0, zero)),
+                _mm_cvtepi32_ps(_mm_unpackhi_epi16(w0, zero)),
+                _mm_cvtepi32_ps(_mm_unpacklo_epi16(w1, zero)),
+            ];
+            let gain = _mm_loadu_ps(gains.as_ptr());
+            // Lane j of group k is byte 4k + j: pixel (4k + j) / 3, channel (4k + j) % 3.
+            let lanes = [
+                (
+                    _mm_shuffle_ps::<0b01_00_00_00>(gain, gain),
+                    _mm_setr_ps(r, g, b, r),
+                ),
+                (
+                    _mm_shuffle_ps::<0b10_10_01_01>(gain, gain),
+                    _mm_setr_ps(g, b, r, g),
+                ),
+                (
+                    _mm_shuffle_ps::<0b11_11_11_10>(gain, gain),
+                    _mm_setr_ps(b, r, g, b),
+                ),
+            ];
+            let (cover, half) = (_mm_set1_ps(cover), _mm_set1_ps(0.5));
+            let (floor, ceiling) = (_mm_setzero_ps(), _mm_set1_ps(255.0));
+            let mut ints = [zero; 3];
+            for k in 0..3 {
+                let new = _mm_mul_ps(lanes[k].1, lanes[k].0);
+                let v = _mm_add_ps(
+                    _mm_add_ps(old[k], _mm_mul_ps(_mm_sub_ps(new, old[k]), cover)),
+                    half,
+                );
+                // max(v, 0) gives 0 for NaN (the second operand), as the cast does.
+                ints[k] = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, floor), ceiling));
+            }
+            let words = _mm_packs_epi32(ints[0], ints[1]);
+            let packed = _mm_packus_epi16(words, _mm_packs_epi32(ints[2], zero));
+            let mut out = [0u8; 16];
+            _mm_storeu_si128(out.as_mut_ptr() as *mut __m128i, packed);
+            out
+        };
+        px.copy_from_slice(&out[..12]);
+    }
+}
+
 /// Pixels a side of the blocks whose field boxes let `paint` skip work.
-const TILE: usize = 8;
+const TILE: usize = 4;
 
 /// A shape the renderer paints, by its signed distance in mm (negative inside).
 #[derive(Debug, Clone, Copy)]
@@ -531,14 +631,71 @@ impl Shape {
         }
     }
 
-    /// Radii about the centre: at least the first away, the distance is at least
-    /// `margin`; within the second, it is at most `-margin`.
-    fn radii(&self, margin: f64) -> (f64, f64) {
+    fn is_finite(&self) -> bool {
+        let c = self.centre();
+        let finite = |v: &[f64]| v.iter().all(|v| v.is_finite());
         match *self {
-            Shape::Disc { r, .. } => (r + margin, r - margin),
-            // Outside: |x| - hx < m and |y| - hy < m put p within hypot(hx + m, hy + m).
-            // Inside: max(|x| - hx, |y| - hy) <= |p| - min(hx, hy).
-            Shape::Rect { hx, hy, .. } => ((hx + margin).hypot(hy + margin), hx.min(hy) - margin),
+            Shape::Disc { r, .. } => finite(&[c.x, c.y, r]),
+            Shape::Rect {
+                ahead,
+                left,
+                hx,
+                hy,
+                ..
+            } => finite(&[c.x, c.y, ahead.x, ahead.y, left.x, left.y, hx, hy]),
+        }
+    }
+
+    /// What the shape does to every pixel whose field point lies in `b` ([min x, max x,
+    /// min y, max y], mm): None when the distance is at least `margin` at all of them,
+    /// Some(true) when it is at most `-margin` at all of them, Some(false) otherwise.
+    fn over_box(&self, b: [f64; 4], margin: f64) -> Option<bool> {
+        let [x0, x1, y0, y1] = b;
+        if !(x0 <= x1 && y0 <= y1) {
+            // No pixel here has a field point: the painter skips each of them anyway.
+            return None;
+        }
+        if !b.iter().all(|v| v.is_finite()) {
+            return Some(false);
+        }
+        let c = self.centre();
+        let (dx0, dx1, dy0, dy1) = (x0 - c.x, x1 - c.x, y0 - c.y, y1 - c.y);
+        match *self {
+            Shape::Disc { r, .. } => {
+                // Squared distances to the box's nearest and farthest points.
+                let (nx, ny) = (dx0.max(-dx1).max(0.0), dy0.max(-dy1).max(0.0));
+                let (fx, fy) = (dx0.abs().max(dx1.abs()), dy0.abs().max(dy1.abs()));
+                let (outer, inner) = (r + margin, r - margin);
+                if nx * nx + ny * ny >= outer * outer {
+                    return None;
+                }
+                Some(inner >= 0.0 && fx * fx + fy * fy <= inner * inner)
+            }
+            Shape::Rect {
+                ahead,
+                left,
+                hx,
+                hy,
+                ..
+            } => {
+                // Along each of the robot's axes, every point of the box lies between the
+                // projections of its corners (the projection is linear).
+                let along = |axis: Vec2| {
+                    [(dx0, dy0), (dx1, dy0), (dx0, dy1), (dx1, dy1)]
+                        .iter()
+                        .map(|&(x, y)| x * axis.x + y * axis.y)
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                            (lo.min(p), hi.max(p))
+                        })
+                };
+                let ((a0, a1), (l0, l1)) = (along(ahead), along(left));
+                let (ox, oy) = (hx + margin, hy + margin);
+                if a0 >= ox || a1 <= -ox || l0 >= oy || l1 <= -oy {
+                    return None;
+                }
+                let (ix, iy) = (hx - margin, hy - margin);
+                Some(a0 >= -ix && a1 <= ix && l0 >= -iy && l1 <= iy)
+            }
         }
     }
 }
@@ -761,5 +918,28 @@ mod tests {
             }
             assert!(fast != blank);
         }
+    }
+
+    #[test]
+    fn four_pixels_at_once_blend_as_one_at_a_time() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let mut changed = 0;
+        for k in 0..20000 {
+            let px: [u8; 12] = std::array::from_fn(|_| rng.random());
+            // Lit and over-lit gains (to reach the saturation), edge and full covers.
+            let gains: [f32; 4] = std::array::from_fn(|_| rng.random_range(0.0..1.3));
+            let colour = [rng.random(), rng.random(), rng.random()];
+            let cover = match k % 4 {
+                0 => 1.0,
+                1 => rng.random_range(0.0..1e-3),
+                _ => rng.random_range(0.0..1.0),
+            };
+            let (mut fast, mut plain) = (px, px);
+            blend4(&mut fast, &gains, colour, cover);
+            blend4_portable(&mut plain, &gains, colour, cover);
+            assert_eq!(fast, plain, "{px:?} {gains:?} {colour:?} {cover}");
+            changed += usize::from(fast != px);
+        }
+        assert!(changed > 10000, "{changed}");
     }
 }
