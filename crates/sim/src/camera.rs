@@ -7,8 +7,17 @@
 //! static scene (field, lines, walls, goals, lighting) are computed when the renderer is
 //! built. The objects and specks are painted onto a kept copy of the static scene, the
 //! frame is that copy plus a slice of a precomputed noise texture (one pass over the
-//! image), and the painted rectangles are then put back from the static scene: a frame
-//! costs about one copy of the image and the few pixels under the objects.
+//! image, AVX2 where the processor has it, into the caller's buffer with
+//! [`Renderer::render_reusing`]), and the painted rectangles are then put back from the
+//! static scene: a frame costs about one copy of the image and the few pixels under the
+//! objects.
+//!
+//! Painting keeps every pixel's formula (a signed distance in f64, a cover, a blend in
+//! f32) and spares work only where its answer is known beforehand: each 4x4 block of
+//! pixels has the field box of its pixel centres, and a block wholly outside a shape by
+//! more than half a pixel is skipped, one wholly inside by as much is blended at full
+//! cover without the distance (four pixels at once with SSE2, the same operations lane by
+//! lane). The tests compare the frames with the plain per-pixel painter.
 
 use field::{
     geometry::unit, Boundary, Calibration, CameraFrame, Markers, Palette, Profile, RobotState,

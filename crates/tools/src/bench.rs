@@ -100,7 +100,7 @@ pub struct VisionBench {
     pub vision_ms: f64,
     /// Mean time to read every byte of a frame once, the floor, ms per frame.
     pub read_once_ms: f64,
-    /// Mean time to render a frame, ms.
+    /// Mean time to render a frame into the last frame's buffer (as a match does), ms.
     pub render_ms: f64,
 }
 
@@ -112,19 +112,22 @@ pub fn vision(frames: usize, rounds: usize, seed: u64) -> VisionBench {
     let mut renderer =
         sim::Renderer::new(&profile, config.camera, sim::CameraNoise::default(), seed);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let started = Instant::now();
-    let images: Vec<field::CameraFrame> = (0..frames)
-        .map(|k| {
-            renderer
-                .render(&sim::scenes::random_scene(
-                    &profile,
-                    &mut rng,
-                    k as f64 / 30.0,
-                ))
-                .0
-        })
+    let scenes: Vec<field::WorldState> = (0..frames)
+        .map(|k| sim::scenes::random_scene(&profile, &mut rng, k as f64 / 30.0))
         .collect();
-    let render_ms = started.elapsed().as_secs_f64() * 1000.0 / frames as f64;
+    // Only the rendering is timed: each frame reuses the last one's buffer, as a match
+    // does, and its copy for the vision rounds is made outside the clock.
+    let mut images = Vec::with_capacity(frames);
+    let mut buffer = Vec::new();
+    let mut render_s = 0.0;
+    for scene in &scenes {
+        let started = Instant::now();
+        let (frame, _, _) = renderer.render_reusing(scene, buffer);
+        render_s += started.elapsed().as_secs_f64();
+        images.push(frame.clone());
+        buffer = frame.rgb;
+    }
+    let render_ms = render_s * 1000.0 / frames as f64;
     let mut pipeline = vision::Vision::new(config);
     let mut found = 0usize;
     let started = Instant::now();

@@ -4,10 +4,12 @@
 //! memory read.
 //!
 //! Most of a frame is field, lines and walls, which no class takes. Before the table, a
-//! conservative test looks at sixteen pixels at once (SSSE3 where the processor has it,
-//! found at run time): the RGB bounding box of each class's table entries. Sixteen pixels
-//! outside every box are "none" without a table read; the others go through the table, so
-//! the codes are exactly the table's.
+//! conservative test looks at many pixels at once, with the instructions found at run
+//! time: the RGB bounding box of each class's table entries. With AVX2 (32 pixels a
+//! step), the boxes rounded out to sixteen levels, one 16-entry shuffle table a channel
+//! indexed by the value's high four bits; with SSSE3 (16 pixels), the exact boxes.
+//! Pixels outside every box are "none" without a table read; the others go through the
+//! table, so the codes are exactly the table's (the tests compare every path with it).
 
 use field::rgb_to_yuv;
 use serde::{Deserialize, Serialize};
