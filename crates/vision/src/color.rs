@@ -4,10 +4,12 @@
 //! memory read.
 //!
 //! Most of a frame is field, lines and walls, which no class takes. Before the table, a
-//! conservative test looks at sixteen pixels at once (SSSE3 where the processor has it,
-//! found at run time): the RGB bounding box of each class's table entries. Sixteen pixels
-//! outside every box are "none" without a table read; the others go through the table, so
-//! the codes are exactly the table's.
+//! conservative test looks at many pixels at once, with the instructions found at run
+//! time: the RGB bounding box of each class's table entries. With AVX2 (32 pixels a
+//! step), the boxes rounded out to sixteen levels, one 16-entry shuffle table a channel
+//! indexed by the value's high four bits; with SSSE3 (16 pixels), the exact boxes.
+//! Pixels outside every box are "none" without a table read; the others go through the
+//! table, so the codes are exactly the table's (the tests compare every path with it).
 
 use field::rgb_to_yuv;
 use serde::{Deserialize, Serialize};
@@ -70,6 +72,10 @@ pub struct ColorTable {
     /// For each class that has table entries, the RGB box (bytes, bounds included) that
     /// holds every pixel the table gives that class: outside all of them, a pixel is none.
     boxes: Vec<([u8; 3], [u8; 3])>,
+    /// Those boxes rounded out to sixteen levels, as one table a channel indexed by the
+    /// value's high four bits: bit k set where box k reaches into those sixteen levels.
+    /// A pixel whose three entries share no bit is outside every box.
+    coarse: [[u8; 16]; 3],
 }
 
 const BITS: u32 = 5;
@@ -98,18 +104,52 @@ impl ColorTable {
             }
         }
         let boxes = rgb_boxes(&codes);
-        ColorTable { codes, boxes }
+        let mut coarse = [[0u8; 16]; 3];
+        for (k, (lo, hi)) in boxes.iter().enumerate().take(8) {
+            for (c, levels) in coarse.iter_mut().enumerate() {
+                for bit in &mut levels[(lo[c] >> 4) as usize..=(hi[c] >> 4) as usize] {
+                    *bit |= 1 << k;
+                }
+            }
+        }
+        ColorTable {
+            codes,
+            boxes,
+            coarse,
+        }
     }
 
     /// The class codes of a row of RGB pixels, into `codes` (one per pixel); true when
     /// any is not 0.
     pub fn classify_row(&self, rgb: &[u8], codes: &mut [u8]) -> bool {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("ssse3") && self.boxes.len() <= 4 {
+        if self.boxes.len() <= 8 && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2 (checked just above).
+            return unsafe { x86::classify_row_avx2(self, rgb, codes) };
+        }
+        #[cfg(target_arch = "x86_64")]
+        if self.boxes.len() <= 4 && std::arch::is_x86_feature_detected!("ssse3") {
             // SAFETY: the processor has SSSE3 (checked just above).
             return unsafe { x86::classify_row(self, rgb, codes) };
         }
         self.classify_row_scalar(rgb, codes)
+    }
+
+    /// [`ColorTable::classify_row`] without SIMD, pixel by pixel through the table.
+    pub fn classify_row_portable(&self, rgb: &[u8], codes: &mut [u8]) -> bool {
+        self.classify_row_scalar(rgb, codes)
+    }
+
+    /// [`ColorTable::classify_row`] with SSSE3 (16 pixels a step) even where AVX2 is
+    /// available, or None when the processor lacks it: for tests and benchmarks.
+    pub fn classify_row_ssse3(&self, rgb: &[u8], codes: &mut [u8]) -> Option<bool> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("ssse3") && self.boxes.len() <= 4 {
+            // SAFETY: the processor has SSSE3 (checked just above).
+            return Some(unsafe { x86::classify_row(self, rgb, codes) });
+        }
+        let _ = (rgb, codes);
+        None
     }
 
     fn classify_row_scalar(&self, rgb: &[u8], codes: &mut [u8]) -> bool {
@@ -119,6 +159,23 @@ impl ColorTable {
             any |= *code;
         }
         any != 0
+    }
+
+    /// Writes the table's code of each pixel `i` of `rgb` whose bit `i` is set in `inside`
+    /// into `codes[i]` (the others stay as they are: outside every box, the table says
+    /// none); returns their codes or-ed.
+    #[inline]
+    fn codes_of(&self, mut inside: u32, rgb: &[u8], codes: &mut [u8]) -> u8 {
+        let mut any = 0;
+        while inside != 0 {
+            let i = inside.trailing_zeros() as usize;
+            if let (Some(p), Some(code)) = (rgb.get(i * 3..i * 3 + 3), codes.get_mut(i)) {
+                *code = self.code(p[0], p[1], p[2]);
+                any |= *code;
+            }
+            inside &= inside - 1;
+        }
+        any
     }
 
     /// The class code of one pixel (0: none).
@@ -222,6 +279,69 @@ mod x86 {
         }
     }
 
+    /// [`classify_row`] 32 pixels a step: each 256-bit register holds two groups of 16
+    /// pixels, one a lane, so the SSSE3 shuffles deinterleave both at once. The test is
+    /// the coarse boxes (three nibble-indexed shuffles and two ands), up to eight of them.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn classify_row_avx2(
+        table: &ColorTable,
+        rgb: &[u8],
+        codes: &mut [u8],
+    ) -> bool {
+        let n = codes.len().min(rgb.len() / 3);
+        // SAFETY: plain AVX2 arithmetic; every load is from a checked slice of 16 bytes.
+        unsafe {
+            let load2 = |a: &[u8; 16], b: &[u8; 16]| {
+                _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(load(a)), load(b))
+            };
+            let mut masks = [[_mm256_setzero_si256(); 3]; 3];
+            for (c, row) in masks.iter_mut().enumerate() {
+                for (p, m) in row.iter_mut().enumerate() {
+                    *m = load2(&MASKS[c][p], &MASKS[c][p]);
+                }
+            }
+            let coarse = table.coarse.map(|levels| load2(&levels, &levels));
+            let low_nibble = _mm256_set1_epi8(0x0f);
+            let zero = _mm256_setzero_si256();
+            let mut any = 0u8;
+            let mut u = 0;
+            while u + 32 <= n {
+                let px = &rgb[u * 3..u * 3 + 96];
+                let part = |p: usize| -> &[u8; 16] {
+                    px[p * 16..p * 16 + 16].try_into().unwrap_or(&[0; 16])
+                };
+                let parts = [
+                    load2(part(0), part(3)),
+                    load2(part(1), part(4)),
+                    load2(part(2), part(5)),
+                ];
+                // Channel c of the 32 pixels, looked up in its coarse table.
+                let boxes_of = |c: usize| {
+                    let channel = _mm256_or_si256(
+                        _mm256_or_si256(
+                            _mm256_shuffle_epi8(parts[0], masks[c][0]),
+                            _mm256_shuffle_epi8(parts[1], masks[c][1]),
+                        ),
+                        _mm256_shuffle_epi8(parts[2], masks[c][2]),
+                    );
+                    let high = _mm256_and_si256(_mm256_srli_epi16::<4>(channel), low_nibble);
+                    _mm256_shuffle_epi8(coarse[c], high)
+                };
+                let shared =
+                    _mm256_and_si256(_mm256_and_si256(boxes_of(0), boxes_of(1)), boxes_of(2));
+                let outside = _mm256_movemask_epi8(_mm256_cmpeq_epi8(shared, zero)) as u32;
+                let chunk = &mut codes[u..u + 32];
+                chunk.fill(0);
+                if outside != u32::MAX {
+                    any |= table.codes_of(!outside, px, chunk);
+                }
+                u += 32;
+            }
+            let tail = table.classify_row_scalar(&rgb[u * 3..n * 3], &mut codes[u..n]);
+            any != 0 || tail
+        }
+    }
+
     #[target_feature(enable = "ssse3")]
     pub(super) unsafe fn classify_row(table: &ColorTable, rgb: &[u8], codes: &mut [u8]) -> bool {
         let n = codes.len().min(rgb.len() / 3);
@@ -254,15 +374,8 @@ mod x86 {
                     inside = _mm_or_si128(inside, _mm_cmpeq_epi8(out, zero));
                 }
                 let chunk = &mut codes[u..u + 16];
-                if _mm_movemask_epi8(inside) == 0 {
-                    chunk.fill(0);
-                } else {
-                    for (i, code) in chunk.iter_mut().enumerate() {
-                        let p = &rgb[(u + i) * 3..(u + i) * 3 + 3];
-                        *code = table.code(p[0], p[1], p[2]);
-                        any |= *code;
-                    }
-                }
+                chunk.fill(0);
+                any |= table.codes_of(_mm_movemask_epi8(inside) as u32, &rgb[u * 3..], chunk);
                 u += 16;
             }
             let tail = table.classify_row_scalar(&rgb[u * 3..n * 3], &mut codes[u..n]);
@@ -321,5 +434,60 @@ mod tests {
                 assert_eq!(any, want.iter().any(|&c| c != 0));
             }
         }
+    }
+
+    /// Every path against the table on random pixels and on pixels at and around every
+    /// box's bounds (where the SIMD box tests could be off by one).
+    #[test]
+    fn every_path_agrees_with_the_table_on_random_and_edge_pixels() {
+        let table = ColorTable::new(&VisionConfig::default().color_boxes());
+        assert_eq!(table.boxes.len(), 4);
+        // A small deterministic generator (xorshift): no dependency for a unit test.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut rgb: Vec<u8> = (0..3 * 5000).map(|_| next() as u8).collect();
+        for &(lo, hi) in &table.boxes {
+            for _ in 0..3000 {
+                for c in 0..3 {
+                    let edges = [
+                        lo[c].saturating_sub(1),
+                        lo[c],
+                        hi[c],
+                        hi[c].saturating_add(1),
+                    ];
+                    let inner = lo[c] as u64 + next() % (hi[c] - lo[c] + 1) as u64;
+                    let pick = next() as usize % 5;
+                    rgb.push(edges.get(pick).copied().unwrap_or(inner as u8));
+                }
+            }
+        }
+        let mut coloured = 0;
+        for len in [1usize, 16, 31, 32, 33, 95, 640, 1001] {
+            for row in rgb.chunks_exact(len * 3) {
+                let want: Vec<u8> = row
+                    .chunks_exact(3)
+                    .map(|p| table.code(p[0], p[1], p[2]))
+                    .collect();
+                let any = want.iter().any(|&c| c != 0);
+                coloured += want.iter().filter(|&&c| c != 0).count();
+                let mut codes = vec![9u8; len];
+                assert_eq!(table.classify_row(row, &mut codes), any);
+                assert_eq!(codes, want, "dispatched, {len}");
+                let mut codes = vec![9u8; len];
+                assert_eq!(table.classify_row_portable(row, &mut codes), any);
+                assert_eq!(codes, want, "portable, {len}");
+                let mut codes = vec![9u8; len];
+                if let Some(found) = table.classify_row_ssse3(row, &mut codes) {
+                    assert_eq!(found, any);
+                    assert_eq!(codes, want, "ssse3, {len}");
+                }
+            }
+        }
+        assert!(coloured > 1000, "{coloured}");
     }
 }
