@@ -500,6 +500,7 @@ function showSelected() {
   } else {
     rows.push(["thinks", "(its brain does not say)"]);
   }
+  if (robot.wheels) rows.push(["wheels sent", `${Math.round(robot.wheels[0])}, ${Math.round(robot.wheels[1])} mm/s`]);
   const list = $("robot-details");
   list.replaceChildren();
   for (const [term, value] of rows) {

@@ -42,6 +42,7 @@ fn frame(t: f64) -> Frame {
                 width: 120.0,
                 thought: None,
                 driven: false,
+                wheels: None,
             })
             .collect(),
         ball: Some([t, 20.0]),

@@ -124,6 +124,7 @@ pub(crate) fn robot_view(
         thought: thought
             .map(|t| t.map_points(|p| field::Vec2::new(tenth(p.x), tenth(p.y)), thousandth)),
         driven: false,
+        wheels: None,
     }
 }
 
@@ -213,7 +214,8 @@ pub(crate) fn predicted_path(ball: tracking::BallEstimate) -> Vec<[f64; 2]> {
         .collect()
 }
 
-fn detections_of(frame: &field::DetectionFrame) -> Detections {
+/// What vision reported in `frame`, as the page draws it (rounded to the millimetre).
+pub fn detections_of(frame: &field::DetectionFrame) -> Detections {
     Detections {
         balls: frame
             .balls
@@ -294,10 +296,11 @@ pub fn event_view(event: &MatchEvent) -> EventView {
 /// Our match log: the scene, then a frame a line, each the message the viewer sends,
 /// except that a frame carries only the events new since the frame before (a replay
 /// gives each frame its recent events back) and no raw detections (those are what
-/// `match --log` writes).
+/// `match --log` writes) unless [`Recorder::keeping_detections`] asks for them.
 pub struct Recorder<W: Write> {
     out: W,
     written: Vec<EventView>,
+    keep_detections: bool,
 }
 
 impl<W: Write> Recorder<W> {
@@ -306,7 +309,17 @@ impl<W: Write> Recorder<W> {
         Ok(Recorder {
             out,
             written: Vec::new(),
+            keep_detections: false,
         })
+    }
+
+    /// Frames keep their detections (a team playing elsewhere, whose log has no other
+    /// record of what the simulator reported: `play --record`).
+    pub fn keeping_detections(self) -> Recorder<W> {
+        Recorder {
+            keep_detections: true,
+            ..self
+        }
     }
 
     pub fn record(&mut self, frame: &Frame) -> std::io::Result<()> {
@@ -321,7 +334,11 @@ impl<W: Write> Recorder<W> {
         self.written.drain(..keep);
         let frame = Frame {
             events: new,
-            detections: None,
+            detections: if self.keep_detections {
+                frame.detections.clone()
+            } else {
+                None
+            },
             ..frame.clone()
         };
         write_message(&mut self.out, &crate::ServerMessage::Frame(frame))?;

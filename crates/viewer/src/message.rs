@@ -77,6 +77,10 @@ pub struct RobotView {
     /// Driven from the keyboard.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub driven: bool,
+    /// The command its team sent it this frame, as its left and right wheel speeds, mm/s
+    /// (a team playing elsewhere: `play --record`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheels: Option<[f64; 2]>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -43,6 +43,7 @@ fn frame(t: f64) -> Frame {
                 width: 120.0,
                 thought: None,
                 driven: false,
+                wheels: None,
             })
             .collect(),
         ball: Some([10.0, 20.0]),

@@ -4,8 +4,10 @@
 //!
 //! - [`play`]: `robosoccer play --simulator firasim`.
 //! - [`placement`]: where our robots stand at VSSReferee's restarts.
+//! - [`record`]: `play --record FILE`, the game as our match log (`robosoccer view`).
 //! - [`serve`]: `robosoccer sim --serve --protocol firasim`.
 
 pub mod placement;
 pub mod play;
+pub mod record;
 pub mod serve;

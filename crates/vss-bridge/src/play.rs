@@ -2,13 +2,16 @@
 //! FIRASim's `Environment` (robots with their numbers, so the tracker believes them), the
 //! field from its `Field`, one brain per robot (the paper's team), and each command as the
 //! two wheel speeds FIRASim takes (rad/s). Under VSSReferee it stops at STOP and HALT,
-//! plays at GAME_ON, and answers each restart with a placement of its robots.
+//! plays at GAME_ON, and answers each restart with a placement of its robots. With
+//! `record` it writes the game as our match log ([`crate::record`]).
 
 use crate::placement::{kickoff_from_spots, placement, placement_message, Restart};
+use crate::record::{GameLog, RecordedFrame};
 use field::{DetectionFrame, FieldProfile, Pose, RobotCommand, RobotId, TeamColor};
 use serde::Serialize;
 use sim::Latency;
 use std::net::SocketAddr;
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use team::{team_by_name, Brain, Idea, TeamOptions};
 use tracking::dead_reckoning::{predicted_with_commands, SentCommand, SENT_MEMORY_S};
@@ -50,6 +53,8 @@ pub struct PlayConfig {
     /// world model predicted `vision` plus `command` plus half of `jitter` past the
     /// frame's step. [`Latency::NONE`] decides on the frame as it was.
     pub latency: Latency,
+    /// Write the game as our match log here (`play --record`, `robosoccer view FILE`).
+    pub record: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Default, Serialize)]
@@ -68,6 +73,11 @@ pub struct PlayReport {
     pub seconds: f64,
     /// How far our robots travelled in the frames, metres.
     pub distance_m: f64,
+    /// Frames written to the match log (`record`).
+    pub recorded_frames: u64,
+    /// Why the match log stopped being written, if it did (the game played on).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub record_error: Option<String>,
 }
 
 /// What the referee last said.
@@ -120,15 +130,16 @@ impl Squad {
         }
     }
 
-    /// The commands for this frame.
+    /// The commands for this frame, and the world model they were decided on.
     fn decide(
         &mut self,
         frame: DetectionFrame,
         attack_sign: f64,
         situation: Situation,
-    ) -> Vec<RobotCommand> {
+    ) -> (tracking::WorldModel, Vec<RobotCommand>) {
         let model = self.model(frame, attack_sign, situation);
-        self.brains.iter_mut().map(|b| b.decide(&model)).collect()
+        let commands = self.brains.iter_mut().map(|b| b.decide(&model)).collect();
+        (model, commands)
     }
 
     /// The world model the brains decide on this frame.
@@ -227,6 +238,15 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
         0.0
     };
     let mut squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
+    let mut log = match &config.record {
+        Some(path) => Some(
+            GameLog::create(path, config.team, built.name())
+                .map_err(|e| std::io::Error::new(e.source.kind(), e.to_string()))?,
+        ),
+        None => None,
+    };
+    // The time of the last frame, for the referee's commands in the log.
+    let mut log_t = 0.0;
     let our_color = match config.team {
         TeamColor::Blue => vss::Color::Blue,
         TeamColor::Yellow => vss::Color::Yellow,
@@ -257,6 +277,9 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
                     continue;
                 };
                 report.referee_commands += 1;
+                if let Some(log) = &mut log {
+                    log.referee(log_t, &command);
+                }
                 state = if command.foul() == vss::Foul::GameOn {
                     RefState::Play
                 } else {
@@ -360,25 +383,50 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
             continue;
         };
         let t = detections.t;
+        log_t = t;
+        let seen = log.as_ref().map(|_| detections.clone());
         let situation = Situation {
             our_goals: report.goals[0],
             their_goals: report.goals[1],
             time_left: None,
         };
-        let decided = squad.decide(detections, sign, situation);
-        let commands: Vec<vss::Command> = decided
+        let (model, decided) = squad.decide(detections, sign, situation);
+        let sent: Vec<RobotCommand> = decided
             .into_iter()
-            .enumerate()
-            .map(|(n, c)| {
-                let c = if state == RefState::Still {
+            .map(|c| {
+                if state == RefState::Still {
                     RobotCommand::STOP
                 } else {
                     c
-                };
+                }
+            })
+            .collect();
+        let commands: Vec<vss::Command> = sent
+            .iter()
+            .enumerate()
+            .map(|(n, &c)| {
                 squad.sent(n, c);
                 wheel_command(n, config.team, c, &squad.profile)
             })
             .collect();
+        if let (Some(log), Some(seen)) = (&mut log, &seen) {
+            let thoughts: Vec<_> = squad.brains.iter().map(|b| b.thought()).collect();
+            let score = match config.team {
+                TeamColor::Blue => report.goals,
+                TeamColor::Yellow => [report.goals[1], report.goals[0]],
+            };
+            log.frame(
+                &squad.profile,
+                RecordedFrame {
+                    model: &model,
+                    frames: &built.frames(&squad.profile),
+                    thoughts: &thoughts,
+                    sent: &sent,
+                    detections: seen,
+                    score,
+                },
+            );
+        }
         report.commands_sent += commands.len() as u64;
         let packet = vss::Packet {
             cmd: Some(vss::Commands {
@@ -390,6 +438,13 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
         report.seconds = t;
         if config.duration.is_some_and(|d| t >= d) {
             break;
+        }
+    }
+    if let Some(log) = log {
+        report.recorded_frames = log.frames();
+        match log.finish() {
+            Ok(frames) => report.recorded_frames = frames,
+            Err(e) => report.record_error = Some(e.to_string()),
         }
     }
     report.field = field.name().to_string();

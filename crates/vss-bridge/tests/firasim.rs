@@ -82,6 +82,7 @@ fn play_against_firasim_in_a_network_namespace() {
         timeout: Duration::from_secs(10),
         interface: None,
         latency: sim::Latency::NONE,
+        record: None,
     };
     let blue = client(TeamColor::Blue, "cmunited");
     let yellow = client(TeamColor::Yellow, "chaser");

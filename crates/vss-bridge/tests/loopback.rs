@@ -32,6 +32,7 @@ fn client(
         timeout: Duration::from_secs(2),
         interface: None,
         latency: sim::Latency::NONE,
+        record: None,
     }
 }
 
@@ -156,4 +157,107 @@ fn at_the_opponents_kick_off_the_team_covers_the_centre_lane_in_its_placement() 
     );
     let report = blue.join().unwrap().unwrap();
     assert_eq!(report.placements_sent, 1);
+}
+
+#[test]
+fn a_recorded_game_reads_back_in_the_viewer_even_cut_short() {
+    let dir = std::env::temp_dir().join(format!("vss-record-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("game.jsonl");
+    let (eb, ey, packets) = (free_addr(), free_addr(), free_addr());
+    let blue = play::PlayConfig {
+        field: FieldProfile::Vss3v3,
+        record: Some(path.clone()),
+        ..client(TeamColor::Blue, "cmunited", eb, packets)
+    };
+    let yellow = play::PlayConfig {
+        field: FieldProfile::Vss3v3,
+        ..client(TeamColor::Yellow, "chaser", ey, packets)
+    };
+    let blue = std::thread::spawn(move || play::play(&blue));
+    let yellow = std::thread::spawn(move || play::play(&yellow));
+    std::thread::sleep(Duration::from_millis(300));
+    let served = serve::serve(&serve::ServeConfig {
+        field: FieldProfile::Vss3v3,
+        seed: 5,
+        environment_to: vec![eb, ey],
+        commands: packets,
+        speed: 1.0,
+        lockstep: true,
+        duration: Some(10.0),
+        interface: None,
+        faults: Default::default(),
+    })
+    .unwrap();
+    let blue = blue.join().unwrap().unwrap();
+    yellow.join().unwrap().unwrap();
+    assert_eq!(blue.record_error, None);
+    assert!(blue.recorded_frames > 500, "{blue:?} {served:?}");
+
+    let recording = viewer::load_recording(&path).unwrap();
+    assert_eq!(recording.frames.len() as u64, blue.recorded_frames);
+    assert_eq!(recording.scene.teams[0], "cmunited");
+    assert_eq!(recording.scene.field, FieldProfile::Vss3v3.profile().field);
+    let last = recording.frames.last().unwrap();
+    assert!(last.t > 9.0 && last.t <= 10.1, "{}", last.t);
+    let ours: Vec<_> = last
+        .robots
+        .iter()
+        .filter(|r| r.team == TeamColor::Blue)
+        .collect();
+    assert_eq!(ours.len(), 3);
+    for r in &ours {
+        let thought = r.thought.as_ref().expect("our robots say what they think");
+        assert!(
+            thought.mode.is_some() && thought.position.is_some(),
+            "{r:?}"
+        );
+        assert!(r.wheels.is_some(), "{r:?}");
+    }
+    assert!(last.robots.iter().any(|r| r.team == TeamColor::Yellow));
+    // Someone drove: some frame sent a wheel speed beyond a crawl.
+    assert!(recording.frames.iter().any(|f| f
+        .robots
+        .iter()
+        .filter_map(|r| r.wheels)
+        .any(|[l, r]| l.abs().max(r.abs()) > 200.0)));
+    // The simulator's report is kept beside the tracker's picture, and they agree: each
+    // of our tracked robots within 30 mm of a blue detection.
+    let mut compared = 0;
+    for f in &recording.frames[60..] {
+        let seen = f
+            .detections
+            .as_ref()
+            .expect("the simulator's report is kept");
+        for r in f.robots.iter().filter(|r| r.team == TeamColor::Blue) {
+            let nearest = seen
+                .robots
+                .iter()
+                .filter(|(team, _)| *team == TeamColor::Blue)
+                .map(|(_, p)| (p[0] - r.x).hypot(p[1] - r.y))
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest < 30.0, "t {}: {nearest} mm", f.t);
+            compared += 1;
+        }
+    }
+    assert!(compared > 1000);
+
+    // A writer killed mid-line: the log reads to its last whole frame.
+    let bytes = std::fs::read(&path).unwrap();
+    let cut = bytes.len() - 40;
+    let torn = dir.join("torn.jsonl");
+    std::fs::write(&torn, &bytes[..cut]).unwrap();
+    let read = viewer::load_recording(&torn).unwrap();
+    assert_eq!(read.frames.len(), recording.frames.len() - 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_record_file_that_cannot_be_written_is_an_error_before_the_game() {
+    let config = play::PlayConfig {
+        record: Some("/nonexistent-dir/game.jsonl".into()),
+        ..client(TeamColor::Blue, "cmunited", free_addr(), free_addr())
+    };
+    let e = play::play(&config).unwrap_err();
+    assert!(e.to_string().contains("/nonexistent-dir/game.jsonl"), "{e}");
 }

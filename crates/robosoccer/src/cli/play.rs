@@ -83,6 +83,12 @@ pub struct PlayArgs {
     /// of `jitter` after the capture. 0 decides on each frame as it was captured.
     #[arg(long, value_name = "SPEC", default_value = "0", value_parser = parse_latency)]
     latency: sim::Latency,
+    /// Write the game as our match log (FIRASim only): the scene, then every frame with
+    /// the team's world model, each robot's position, mode and target, the wheel speeds
+    /// sent, what FIRASim reported and the referee's commands, one JSON object a line
+    /// (`robosoccer view FILE`).
+    #[arg(long, value_name = "FILE")]
+    record: Option<std::path::PathBuf>,
     #[arg(long)]
     json: bool,
 }
@@ -106,8 +112,11 @@ pub fn run(args: PlayArgs) -> ExitCode {
         SimulatorArg::Grsim => SimulatorKind::Grsim,
         SimulatorArg::Firasim => return run_firasim(args, field, options, team),
     };
-    if args.vss_referee.is_some() || args.defend.is_some() {
-        return fail("--vss-referee and --defend are for --simulator firasim", 2);
+    if args.vss_referee.is_some() || args.defend.is_some() || args.record.is_some() {
+        return fail(
+            "--vss-referee, --defend and --record are for --simulator firasim",
+            2,
+        );
     }
     let default_port = match (simulator, team) {
         (SimulatorKind::Grsim, _) => 20011,
@@ -202,9 +211,13 @@ fn run_firasim(
         timeout: std::time::Duration::from_secs(5),
         interface: args.interface,
         latency: args.latency,
+        record: args.record,
     };
     match vss_bridge::play::play(&config) {
         Ok(report) => {
+            if let Some(e) = &report.record_error {
+                eprintln!("error: {e} (the game played on)");
+            }
             if args.json {
                 println!("{}", serde_json::to_string(&report).unwrap_or_default());
             } else {
@@ -212,8 +225,19 @@ fn run_firasim(
                     "{} environments, {} referee commands, {} placements, {} wheel commands sent, field {}, goals {} - {}",
                     report.environments, report.referee_commands, report.placements_sent, report.commands_sent, report.field, report.goals[0], report.goals[1]
                 );
+                if let Some(path) = &config.record {
+                    println!(
+                        "{} frames recorded in {}",
+                        report.recorded_frames,
+                        path.display()
+                    );
+                }
             }
-            ExitCode::SUCCESS
+            if report.record_error.is_some() {
+                ExitCode::from(1)
+            } else {
+                ExitCode::SUCCESS
+            }
         }
         Err(e) => fail(e, 2),
     }
