@@ -105,20 +105,42 @@ struct Squad {
     sent: Vec<(RobotId, SentCommand)>,
 }
 
+/// The field as the brains are told it. Under VSSReferee a ball that stops moving is
+/// restarted as a free ball on its quadrant's mark with the robots where the teams place
+/// them (our placements), not on the centre line as by our simulator's referee, whose
+/// rule the profile carries: told of that rule, the team's stuck-ball set play would take
+/// a field robot off a jammed ball 1 s after it stopped (the rule's 5 s less the set
+/// play's 4 s lead) to stand at the centre line for a restart that never comes there
+/// (docs/vss.md, 22 December 2026). Refereed, the brains are told of no such restart.
+fn brains_profile(profile: field::Profile, refereed: bool) -> field::Profile {
+    if !refereed {
+        return profile;
+    }
+    field::Profile {
+        rules: field::Rules {
+            stuck_ball_time: f64::INFINITY,
+            ..profile.rules
+        },
+        ..profile
+    }
+}
+
 impl Squad {
     fn new(
         team: &dyn team::Team,
         color: TeamColor,
         profile: field::Profile,
         lookahead: f64,
+        refereed: bool,
     ) -> Squad {
         let config = TrackerConfig {
             use_ids: true,
             ..TrackerConfig::for_profile(&profile)
         };
+        let told = brains_profile(profile, refereed);
         Squad {
             brains: (0..profile.robots_per_team)
-                .map(|n| team.brain(n as u8, &profile))
+                .map(|n| team.brain(n as u8, &told))
                 .collect(),
             tracker: Tracker::new(color, &profile, config),
             started: false,
@@ -237,7 +259,14 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
     } else {
         0.0
     };
-    let mut squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
+    let refereed = config.referee.is_some();
+    let mut squad = Squad::new(
+        built.as_ref(),
+        config.team,
+        field.profile(),
+        lookahead,
+        refereed,
+    );
     let mut log = match &config.record {
         Some(path) => Some(
             GameLog::create(path, config.team, built.name())
@@ -326,7 +355,13 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
             if let Some(p) = env.field.as_ref().and_then(vss::convert::profile_of) {
                 if p != field {
                     field = p;
-                    squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
+                    squad = Squad::new(
+                        built.as_ref(),
+                        config.team,
+                        field.profile(),
+                        lookahead,
+                        refereed,
+                    );
                 }
             }
             let Some(frame) = env.frame.as_ref() else {
@@ -335,7 +370,13 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
             // Simulated time from the step (ms); a step that goes back is a restarted
             // simulator: start over with fresh filters.
             if last_step.is_some_and(|s| env.step < s) {
-                squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
+                squad = Squad::new(
+                    built.as_ref(),
+                    config.team,
+                    field.profile(),
+                    lookahead,
+                    refereed,
+                );
                 first_step = None;
             }
             last_step = Some(env.step);
@@ -518,7 +559,7 @@ mod tests {
             balls: vec![field::BallDetection { x: 0.0, y: 0.0 }],
         };
         let ahead_after_a_forward_command = |lookahead: f64| {
-            let mut squad = Squad::new(built.as_ref(), TeamColor::Blue, profile, lookahead);
+            let mut squad = Squad::new(built.as_ref(), TeamColor::Blue, profile, lookahead, false);
             // Ten frames of forward commands; the camera still sees the robot standing.
             for k in 0..10 {
                 let _ = squad.model(frame(k as f64 / 60.0), 1.0, Situation::default());
@@ -538,6 +579,53 @@ mod tests {
         // first acts from 0.1 s: 0.1 s of the wheels' 1.25 m/s^2 is 6 mm).
         assert!(ahead_after_a_forward_command(0.0).abs() < 1.0);
         assert!(ahead_after_a_forward_command(0.1) > 3.0);
+    }
+
+    #[test]
+    fn under_vssreferee_no_robot_leaves_a_still_ball_for_the_centre_line() {
+        let profile = FieldProfile::Vss3v3.profile();
+        let built = team_by_name("cmunited", &TeamOptions::default()).unwrap();
+        // A ball held still in our corner, our robots standing round it.
+        let frame = |t: f64| DetectionFrame {
+            t,
+            robots: [(0, -700.0, 0.0), (1, -560.0, -420.0), (2, -300.0, 100.0)]
+                .into_iter()
+                .map(|(id, x, y)| field::RobotDetection {
+                    team: TeamColor::Blue,
+                    id: Some(id),
+                    x,
+                    y,
+                    orientation_rad: Some(0.0),
+                })
+                .collect(),
+            balls: vec![field::BallDetection {
+                x: -620.0,
+                y: -560.0,
+            }],
+        };
+        let modes_after_3_s = |refereed: bool| {
+            let mut squad = Squad::new(built.as_ref(), TeamColor::Blue, profile, 0.0, refereed);
+            let mut modes = Vec::new();
+            for k in 0..180 {
+                let _ = squad.decide(frame(k as f64 / 60.0), 1.0, Situation::default());
+                modes = squad
+                    .brains
+                    .iter()
+                    .map(|b| b.thought().and_then(|t| t.mode))
+                    .collect();
+            }
+            modes
+        };
+        // Our simulator's referee puts such a ball on the centre line after 5 s: a robot
+        // goes to wait there. VSSReferee calls a free ball elsewhere, with placements.
+        let restart = Some("restart".to_string());
+        assert!(modes_after_3_s(false).contains(&restart));
+        let refereed = modes_after_3_s(true);
+        assert!(!refereed.contains(&restart), "{refereed:?}");
+        assert!(
+            refereed.contains(&Some("active".to_string())),
+            "{refereed:?}"
+        );
     }
 
     #[test]
