@@ -173,6 +173,26 @@ fn latency_is_named_in_the_report_and_a_bad_spec_is_refused() {
         &["play", "--team", "blue", "--latency", "later"],
         &["later", "--latency"],
     );
+    assert_refused(
+        &["play", "--team", "blue", "--record", "game.jsonl"],
+        &["--record", "--simulator firasim"],
+    );
+    assert_refused(
+        &[
+            "play",
+            "--simulator",
+            "firasim",
+            "--team",
+            "blue",
+            "--vision",
+            "127.0.0.1:0",
+            "--vss-referee",
+            "127.0.0.1:0",
+            "--record",
+            "/nonexistent-dir/game.jsonl",
+        ],
+        &["/nonexistent-dir/game.jsonl"],
+    );
     let out = robosoccer(&[
         "scenario",
         "collect",
