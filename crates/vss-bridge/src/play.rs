@@ -2,13 +2,16 @@
 //! FIRASim's `Environment` (robots with their numbers, so the tracker believes them), the
 //! field from its `Field`, one brain per robot (the paper's team), and each command as the
 //! two wheel speeds FIRASim takes (rad/s). Under VSSReferee it stops at STOP and HALT,
-//! plays at GAME_ON, and answers each restart with a placement of its robots.
+//! plays at GAME_ON, and answers each restart with a placement of its robots. With
+//! `record` it writes the game as our match log ([`crate::record`]).
 
 use crate::placement::{kickoff_from_spots, placement, placement_message, Restart};
+use crate::record::{GameLog, RecordedFrame};
 use field::{DetectionFrame, FieldProfile, Pose, RobotCommand, RobotId, TeamColor};
 use serde::Serialize;
 use sim::Latency;
 use std::net::SocketAddr;
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use team::{team_by_name, Brain, Idea, TeamOptions};
 use tracking::dead_reckoning::{predicted_with_commands, SentCommand, SENT_MEMORY_S};
@@ -50,6 +53,8 @@ pub struct PlayConfig {
     /// world model predicted `vision` plus `command` plus half of `jitter` past the
     /// frame's step. [`Latency::NONE`] decides on the frame as it was.
     pub latency: Latency,
+    /// Write the game as our match log here (`play --record`, `robosoccer view FILE`).
+    pub record: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Default, Serialize)]
@@ -68,6 +73,11 @@ pub struct PlayReport {
     pub seconds: f64,
     /// How far our robots travelled in the frames, metres.
     pub distance_m: f64,
+    /// Frames written to the match log (`record`).
+    pub recorded_frames: u64,
+    /// Why the match log stopped being written, if it did (the game played on).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub record_error: Option<String>,
 }
 
 /// What the referee last said.
@@ -95,20 +105,42 @@ struct Squad {
     sent: Vec<(RobotId, SentCommand)>,
 }
 
+/// The field as the brains are told it. Under VSSReferee a ball that stops moving is
+/// restarted as a free ball on its quadrant's mark with the robots where the teams place
+/// them (our placements), not on the centre line as by our simulator's referee, whose
+/// rule the profile carries: told of that rule, the team's stuck-ball set play would take
+/// a field robot off a jammed ball 1 s after it stopped (the rule's 5 s less the set
+/// play's 4 s lead) to stand at the centre line for a restart that never comes there
+/// (docs/vss.md, 22 December 2026). Refereed, the brains are told of no such restart.
+fn brains_profile(profile: field::Profile, refereed: bool) -> field::Profile {
+    if !refereed {
+        return profile;
+    }
+    field::Profile {
+        rules: field::Rules {
+            stuck_ball_time: f64::INFINITY,
+            ..profile.rules
+        },
+        ..profile
+    }
+}
+
 impl Squad {
     fn new(
         team: &dyn team::Team,
         color: TeamColor,
         profile: field::Profile,
         lookahead: f64,
+        refereed: bool,
     ) -> Squad {
         let config = TrackerConfig {
             use_ids: true,
             ..TrackerConfig::for_profile(&profile)
         };
+        let told = brains_profile(profile, refereed);
         Squad {
             brains: (0..profile.robots_per_team)
-                .map(|n| team.brain(n as u8, &profile))
+                .map(|n| team.brain(n as u8, &told))
                 .collect(),
             tracker: Tracker::new(color, &profile, config),
             started: false,
@@ -120,15 +152,16 @@ impl Squad {
         }
     }
 
-    /// The commands for this frame.
+    /// The commands for this frame, and the world model they were decided on.
     fn decide(
         &mut self,
         frame: DetectionFrame,
         attack_sign: f64,
         situation: Situation,
-    ) -> Vec<RobotCommand> {
+    ) -> (tracking::WorldModel, Vec<RobotCommand>) {
         let model = self.model(frame, attack_sign, situation);
-        self.brains.iter_mut().map(|b| b.decide(&model)).collect()
+        let commands = self.brains.iter_mut().map(|b| b.decide(&model)).collect();
+        (model, commands)
     }
 
     /// The world model the brains decide on this frame.
@@ -226,7 +259,23 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
     } else {
         0.0
     };
-    let mut squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
+    let refereed = config.referee.is_some();
+    let mut squad = Squad::new(
+        built.as_ref(),
+        config.team,
+        field.profile(),
+        lookahead,
+        refereed,
+    );
+    let mut log = match &config.record {
+        Some(path) => Some(
+            GameLog::create(path, config.team, built.name())
+                .map_err(|e| std::io::Error::new(e.source.kind(), e.to_string()))?,
+        ),
+        None => None,
+    };
+    // The time of the last frame, for the referee's commands in the log.
+    let mut log_t = 0.0;
     let our_color = match config.team {
         TeamColor::Blue => vss::Color::Blue,
         TeamColor::Yellow => vss::Color::Yellow,
@@ -257,6 +306,9 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
                     continue;
                 };
                 report.referee_commands += 1;
+                if let Some(log) = &mut log {
+                    log.referee(log_t, &command);
+                }
                 state = if command.foul() == vss::Foul::GameOn {
                     RefState::Play
                 } else {
@@ -303,7 +355,13 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
             if let Some(p) = env.field.as_ref().and_then(vss::convert::profile_of) {
                 if p != field {
                     field = p;
-                    squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
+                    squad = Squad::new(
+                        built.as_ref(),
+                        config.team,
+                        field.profile(),
+                        lookahead,
+                        refereed,
+                    );
                 }
             }
             let Some(frame) = env.frame.as_ref() else {
@@ -312,7 +370,13 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
             // Simulated time from the step (ms); a step that goes back is a restarted
             // simulator: start over with fresh filters.
             if last_step.is_some_and(|s| env.step < s) {
-                squad = Squad::new(built.as_ref(), config.team, field.profile(), lookahead);
+                squad = Squad::new(
+                    built.as_ref(),
+                    config.team,
+                    field.profile(),
+                    lookahead,
+                    refereed,
+                );
                 first_step = None;
             }
             last_step = Some(env.step);
@@ -360,25 +424,50 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
             continue;
         };
         let t = detections.t;
+        log_t = t;
+        let seen = log.as_ref().map(|_| detections.clone());
         let situation = Situation {
             our_goals: report.goals[0],
             their_goals: report.goals[1],
             time_left: None,
         };
-        let decided = squad.decide(detections, sign, situation);
-        let commands: Vec<vss::Command> = decided
+        let (model, decided) = squad.decide(detections, sign, situation);
+        let sent: Vec<RobotCommand> = decided
             .into_iter()
-            .enumerate()
-            .map(|(n, c)| {
-                let c = if state == RefState::Still {
+            .map(|c| {
+                if state == RefState::Still {
                     RobotCommand::STOP
                 } else {
                     c
-                };
+                }
+            })
+            .collect();
+        let commands: Vec<vss::Command> = sent
+            .iter()
+            .enumerate()
+            .map(|(n, &c)| {
                 squad.sent(n, c);
                 wheel_command(n, config.team, c, &squad.profile)
             })
             .collect();
+        if let (Some(log), Some(seen)) = (&mut log, &seen) {
+            let thoughts: Vec<_> = squad.brains.iter().map(|b| b.thought()).collect();
+            let score = match config.team {
+                TeamColor::Blue => report.goals,
+                TeamColor::Yellow => [report.goals[1], report.goals[0]],
+            };
+            log.frame(
+                &squad.profile,
+                RecordedFrame {
+                    model: &model,
+                    frames: &built.frames(&squad.profile),
+                    thoughts: &thoughts,
+                    sent: &sent,
+                    detections: seen,
+                    score,
+                },
+            );
+        }
         report.commands_sent += commands.len() as u64;
         let packet = vss::Packet {
             cmd: Some(vss::Commands {
@@ -390,6 +479,13 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
         report.seconds = t;
         if config.duration.is_some_and(|d| t >= d) {
             break;
+        }
+    }
+    if let Some(log) = log {
+        report.recorded_frames = log.frames();
+        match log.finish() {
+            Ok(frames) => report.recorded_frames = frames,
+            Err(e) => report.record_error = Some(e.to_string()),
         }
     }
     report.field = field.name().to_string();
@@ -463,7 +559,7 @@ mod tests {
             balls: vec![field::BallDetection { x: 0.0, y: 0.0 }],
         };
         let ahead_after_a_forward_command = |lookahead: f64| {
-            let mut squad = Squad::new(built.as_ref(), TeamColor::Blue, profile, lookahead);
+            let mut squad = Squad::new(built.as_ref(), TeamColor::Blue, profile, lookahead, false);
             // Ten frames of forward commands; the camera still sees the robot standing.
             for k in 0..10 {
                 let _ = squad.model(frame(k as f64 / 60.0), 1.0, Situation::default());
@@ -483,6 +579,53 @@ mod tests {
         // first acts from 0.1 s: 0.1 s of the wheels' 1.25 m/s^2 is 6 mm).
         assert!(ahead_after_a_forward_command(0.0).abs() < 1.0);
         assert!(ahead_after_a_forward_command(0.1) > 3.0);
+    }
+
+    #[test]
+    fn under_vssreferee_no_robot_leaves_a_still_ball_for_the_centre_line() {
+        let profile = FieldProfile::Vss3v3.profile();
+        let built = team_by_name("cmunited", &TeamOptions::default()).unwrap();
+        // A ball held still in our corner, our robots standing round it.
+        let frame = |t: f64| DetectionFrame {
+            t,
+            robots: [(0, -700.0, 0.0), (1, -560.0, -420.0), (2, -300.0, 100.0)]
+                .into_iter()
+                .map(|(id, x, y)| field::RobotDetection {
+                    team: TeamColor::Blue,
+                    id: Some(id),
+                    x,
+                    y,
+                    orientation_rad: Some(0.0),
+                })
+                .collect(),
+            balls: vec![field::BallDetection {
+                x: -620.0,
+                y: -560.0,
+            }],
+        };
+        let modes_after_3_s = |refereed: bool| {
+            let mut squad = Squad::new(built.as_ref(), TeamColor::Blue, profile, 0.0, refereed);
+            let mut modes = Vec::new();
+            for k in 0..180 {
+                let _ = squad.decide(frame(k as f64 / 60.0), 1.0, Situation::default());
+                modes = squad
+                    .brains
+                    .iter()
+                    .map(|b| b.thought().and_then(|t| t.mode))
+                    .collect();
+            }
+            modes
+        };
+        // Our simulator's referee puts such a ball on the centre line after 5 s: a robot
+        // goes to wait there. VSSReferee calls a free ball elsewhere, with placements.
+        let restart = Some("restart".to_string());
+        assert!(modes_after_3_s(false).contains(&restart));
+        let refereed = modes_after_3_s(true);
+        assert!(!refereed.contains(&restart), "{refereed:?}");
+        assert!(
+            refereed.contains(&Some("active".to_string())),
+            "{refereed:?}"
+        );
     }
 
     #[test]
