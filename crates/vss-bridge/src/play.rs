@@ -260,13 +260,18 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
         0.0
     };
     let refereed = config.referee.is_some();
-    let mut squad = Squad::new(
-        built.as_ref(),
-        config.team,
-        field.profile(),
-        lookahead,
-        refereed,
-    );
+    // A squad with fresh filters for a field: at the start, on a new field, after a
+    // restarted simulator.
+    let new_squad = |field: FieldProfile| {
+        Squad::new(
+            built.as_ref(),
+            config.team,
+            field.profile(),
+            lookahead,
+            refereed,
+        )
+    };
+    let mut squad = new_squad(field);
     let mut log = match &config.record {
         Some(path) => Some(
             GameLog::create(path, config.team, built.name())
@@ -355,13 +360,7 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
             if let Some(p) = env.field.as_ref().and_then(vss::convert::profile_of) {
                 if p != field {
                     field = p;
-                    squad = Squad::new(
-                        built.as_ref(),
-                        config.team,
-                        field.profile(),
-                        lookahead,
-                        refereed,
-                    );
+                    squad = new_squad(field);
                 }
             }
             let Some(frame) = env.frame.as_ref() else {
@@ -370,13 +369,7 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
             // Simulated time from the step (ms); a step that goes back is a restarted
             // simulator: start over with fresh filters.
             if last_step.is_some_and(|s| env.step < s) {
-                squad = Squad::new(
-                    built.as_ref(),
-                    config.team,
-                    field.profile(),
-                    lookahead,
-                    refereed,
-                );
+                squad = new_squad(field);
                 first_step = None;
             }
             last_step = Some(env.step);
