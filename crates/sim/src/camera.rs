@@ -345,15 +345,14 @@ impl Renderer {
         let (u0, u1, v0, v1) = (u0 as usize, u1 as usize, v0 as usize, v1 as usize);
         for tv in v0 / TILE..=v1 / TILE {
             for tu in u0 / TILE..=u1 / TILE {
-                let full = match tiled {
-                    true => {
-                        let field_box = self.tiles[tv * self.tiles_wide + tu].map(f64::from);
-                        match shape.over_box(field_box, margin) {
-                            Some(full) => full,
-                            None => continue,
-                        }
+                let full = if tiled {
+                    let field_box = self.tiles[tv * self.tiles_wide + tu].map(f64::from);
+                    match shape.over_box(field_box, margin) {
+                        Some(full) => full,
+                        None => continue,
                     }
-                    false => false,
+                } else {
+                    false
                 };
                 let (ua, ub) = (tu * TILE, tu * TILE + TILE - 1);
                 if full && ua >= u0 && ub <= u1 && self.tile_complete[tv * self.tiles_wide + tu] {

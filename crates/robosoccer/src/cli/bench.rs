@@ -133,14 +133,18 @@ fn all_figures(config: &engine::MatchConfig, json: bool) -> ExitCode {
         Ok(r) => r,
         Err(e) => return fail(e, 2),
     };
-    let all = AllFigures {
-        matches,
-        vision,
-        skills,
-        team,
-        server,
-    };
-    show(&all, json, |all| server_line(&all.server));
+    if json {
+        let all = AllFigures {
+            matches,
+            vision,
+            skills,
+            team,
+            server,
+        };
+        println!("{}", serde_json::to_string(&all).unwrap_or_default());
+    } else {
+        println!("{}", server_line(&server));
+    }
     ExitCode::SUCCESS
 }
 
