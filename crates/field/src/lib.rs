@@ -28,7 +28,7 @@ pub use detection::{BallDetection, DetectionFrame, RobotDetection};
 pub use geometry::{normalize_angle, Pose, Vec2};
 pub use ids::{RobotId, TeamColor};
 pub use profile::{
-    Boundary, Field, FieldProfile, Frames, Markers, Profile, RobotFrame, RobotModel, Rules,
-    UnknownProfile,
+    BallSpec, Boundary, Field, FieldProfile, Frames, Markers, Profile, RobotFrame, RobotModel,
+    Rules, UnknownProfile,
 };
 pub use state::{BallState, RobotState, WorldState};

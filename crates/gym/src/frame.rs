@@ -49,7 +49,7 @@ pub fn drive_to(pose: &Pose, target: Vec2, speed: f64, profile: &Profile) -> Rob
 /// A ball-handling action as a command.
 pub fn act(pose: &Pose, action: BallAction, profile: &Profile) -> RobotCommand {
     match action {
-        BallAction::GoTo(p) => drive_to(pose, p, f64::INFINITY, profile),
+        BallAction::GoTo(p) | BallAction::Through(p) => drive_to(pose, p, f64::INFINITY, profile),
         BallAction::GoToAt(p, speed) => drive_to(pose, p, speed, profile),
     }
 }

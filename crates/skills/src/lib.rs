@@ -3,7 +3,8 @@
 //! # Layout
 //!
 //! - [`reactive_control`]: the reactive non-holonomic control law and go-to-point.
-//! - [`ball_handling`]: ball collection and ball interception, and the choice between them.
+//! - [`ball_handling`]: ball collection and ball interception, and the choice between them;
+//!   the speed of a pass's knock and the receiver's run to meet the ball.
 //! - [`obstacle_avoidance`]: intermediate targets round the first obstacle in the way.
 //! - [`unstick`]: backing away from the closest obstacle when commanded but not moving.
 
@@ -12,7 +13,9 @@ pub mod obstacle_avoidance;
 pub mod reactive_control;
 pub mod unstick;
 
-pub use ball_handling::{collect, handle_ball, intercept, BallAction, BallHandlingParams, Bodies};
+pub use ball_handling::{
+    collect, handle_ball, intercept, knock_speed, meet, BallAction, BallHandlingParams, Bodies,
+};
 pub use obstacle_avoidance::{intermediate_target, AvoidanceParams, Avoider, Obstacle};
 pub use reactive_control::{
     go_to_point, go_to_pose, within_limits, ControlGains, ControlParams, SkillError,

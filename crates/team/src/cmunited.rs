@@ -11,6 +11,13 @@
 //! - *auxiliary* (the intended receiver): intercepts the moving ball towards the goal;
 //! - *inactive*: goes to its position (shifted with the ball) and faces the ball.
 //!
+//! Beyond the paper's words, a pass is played to arrive: a robot without a kicker knocks
+//! it at the speed that lets the ball reach the receiver at `pass_arrival_speed`
+//! ([`skills::knock_speed`]), and once the ball rolls towards the receiver the pass is
+//! *in flight*: the receiver stays auxiliary and runs to meet the ball
+//! ([`skills::meet`]) while the passer goes back to its position, until the ball has
+//! reached the receiver, turned away or taken longer than it should.
+//!
 //! The formation follows the score and the time left by the agreement's switch rules.
 //! [`Ablations`] switch single ideas off to measure what each is worth.
 
@@ -21,16 +28,32 @@ use crate::goalkeeper::goalkeeper_target;
 use crate::modes::{Mode, Modes};
 use crate::roles::Roles;
 use crate::{Brain, KickOption, KickThought, Team, TeamEvent, Thought};
-use field::{normalize_angle, Field, Pose, Profile, RobotCommand, RobotFrame, RobotModel, Vec2};
+use field::{
+    normalize_angle, BallSpec, Field, Pose, Profile, RobotCommand, RobotFrame, RobotModel, Vec2,
+};
 use skills::{
-    go_to_point, go_to_pose, handle_ball, intermediate_target, within_limits, BallAction, Bodies,
-    ControlGains, Obstacle, Unsticker,
+    go_to_point, go_to_pose, handle_ball, intermediate_target, knock_speed, within_limits,
+    BallAction, Bodies, ControlGains, Obstacle, Unsticker,
 };
 use tracking::{BallEstimate, Restart, RobotEstimate, WorldModel};
 
 /// How far past the ball a robot aims when it drives straight through it (contesting a
 /// crowded ball, the goalkeeper clearing), mm.
 const THROUGH_BALL: f64 = 200.0;
+
+/// `command` slowed so that neither wheel turns faster than `speed` (mm/s).
+fn at_most(command: RobotCommand, speed: f64) -> RobotCommand {
+    match command {
+        RobotCommand::Wheels { left, right } => {
+            let k = (speed / left.abs().max(right.abs()).max(1.0)).min(1.0);
+            RobotCommand::Wheels {
+                left: left * k,
+                right: right * k,
+            }
+        }
+        other => other,
+    }
+}
 
 /// The CMUnited-97 team: an agreement and the ideas switched off.
 pub struct Cmunited {
@@ -138,6 +161,9 @@ struct CmunitedBrain {
     stuck: StuckWatch,
     /// The active robot and the kick it is lining up.
     committed: Option<(usize, Kick)>,
+    /// The pass the team has played and is following, if any.
+    flight: Option<Flight>,
+    ball_spec: BallSpec,
     /// The last frame's reasoning (seen attacking +x), and the side really attacked.
     thought: Thought,
     attack_sign: f64,
@@ -166,6 +192,14 @@ fn attacking_plus_x(world: &WorldModel) -> WorldModel {
         opponents: world.opponents.iter().map(turn).collect(),
         ..world.clone()
     }
+}
+
+/// A pass in flight: `from` knocked the ball towards `to`; followed until `until` (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Flight {
+    from: usize,
+    to: usize,
+    until: f64,
 }
 
 /// What the whole team decided this frame; every brain computes the same.
@@ -226,6 +260,8 @@ impl CmunitedBrain {
                 since: 0.0,
             },
             committed: None,
+            flight: None,
+            ball_spec: profile.ball,
             thought: Thought::default(),
             attack_sign: 1.0,
         }
@@ -302,6 +338,11 @@ impl CmunitedBrain {
                 world.robot(n as u8).map(|r| self.effort_to_ball(r, ball))
             })
             .collect();
+        let flight = self.follow_pass(world, ball);
+        if let Some(f) = flight {
+            // The receiver is the robot on the ball now: its kick is the one to weigh.
+            self.modes.hand_over(f.to);
+        }
         let closest = self.modes.active().or_else(|| {
             distances
                 .iter()
@@ -375,9 +416,12 @@ impl CmunitedBrain {
             Some(Kick::Pass { to, .. }) => Some(to),
             _ => None,
         };
-        let modes = self
-            .modes
-            .update(&distances, receiver, self.tactics().mode_hysteresis);
+        let modes = match flight {
+            Some(f) => self.modes.receiving(distances.len(), f.to),
+            None => self
+                .modes
+                .update(&distances, receiver, self.tactics().mode_hysteresis),
+        };
         if self.without.uses(Idea::RoleSwitching) {
             if let Some(a) = self.modes.active() {
                 if let Some(other) = self.roles.switch_on_chase(&self.agreement, a, ball_at) {
@@ -400,6 +444,52 @@ impl CmunitedBrain {
             kick_thought,
             restart,
         }
+    }
+
+    /// The pass in flight this frame: the one followed since it was played, while the
+    /// ball still rolls towards its receiver and has not reached it; or one played just
+    /// now, the committed pass of the last frame leaving its passer towards the
+    /// receiver. `None` without passing or with `pass_flight_cone` 0.
+    fn follow_pass(&mut self, world: &WorldModel, ball: &BallEstimate) -> Option<Flight> {
+        let cone = self.tactics().pass_flight_cone;
+        if cone <= 0.0 || !self.without.uses(Idea::Passing) {
+            self.flight = None;
+            return None;
+        }
+        let contact = self.bodies.robot_half_length + self.bodies.ball_radius;
+        let still = self.agreement.ball_handling.still_speed;
+        // The ball rolls towards robot `to` (within the cone), still short of it.
+        let rolling_to = |to: usize| -> Option<f64> {
+            let r = world.robot(to as u8)?;
+            let gap = r.position - ball.position;
+            let speed = ball.velocity.norm();
+            let towards = speed > still
+                && gap.norm() > contact + 20.0
+                && ball.velocity.dot(&gap) >= speed * gap.norm() * cone.cos();
+            towards.then(|| gap.norm() / speed)
+        };
+        if let Some(f) = self.flight {
+            if world.t <= f.until && rolling_to(f.to).is_some() {
+                return Some(f);
+            }
+            self.flight = None;
+        }
+        let (from, to) = match self.committed {
+            Some((from, Kick::Pass { to, .. })) => (from, to),
+            _ => return None,
+        };
+        let passer_at_ball = world
+            .robot(from as u8)
+            .is_some_and(|r| (r.position - ball.position).norm() < contact + 80.0);
+        let eta = rolling_to(to).filter(|_| passer_at_ball)?;
+        // A rolling ball slows: give it twice the time it would take at today's speed.
+        let limit = self.agreement.ball_handling.max_intercept_time + 1.0;
+        self.flight = Some(Flight {
+            from,
+            to,
+            until: world.t + (2.0 * eta + 0.5).min(limit),
+        });
+        self.flight
     }
 
     /// A set play for the stuck-ball restart: the referee will place a ball that has not
@@ -612,6 +702,20 @@ impl CmunitedBrain {
                 .unwrap_or(goal),
             _ => self.shot_target(ball.position),
         };
+        // A pass knocked by a robot without a kicker goes at the speed that brings the
+        // ball to the receiver at `pass_arrival_speed` (0: full speed, as the paper's).
+        let arrival = self.tactics().pass_arrival_speed;
+        let pass_knock = match kick {
+            Some(Kick::Pass { to, .. })
+                if arrival > 0.0 && self.model.kick_speed.is_none() && !dribbled =>
+            {
+                world.robot(to as u8).map(|r| {
+                    let distance = (r.position - ball.position).norm();
+                    knock_speed(distance, arrival, &self.ball_spec, self.model.mass)
+                })
+            }
+            _ => None,
+        };
         if let Some(through) = self.contest(world, pose, ball) {
             self.thought.contesting = true;
             return self.drive(me, pose, through, None, &[], false);
@@ -628,13 +732,9 @@ impl CmunitedBrain {
         );
         let near_ball = (ball.position - pose.position).norm() < self.tactics().near_ball;
         let command = self.drive(me, pose, action.point(), None, obstacles, !near_ball);
-        match (action, command) {
-            (BallAction::GoToAt(_, speed), RobotCommand::Wheels { left, right }) => {
-                let k = (speed / left.abs().max(right.abs()).max(1.0)).min(1.0);
-                RobotCommand::Wheels {
-                    left: left * k,
-                    right: right * k,
-                }
+        match (action, pass_knock) {
+            (BallAction::GoToAt(_, speed), _) | (BallAction::Through(_), Some(speed)) => {
+                at_most(command, speed)
             }
             _ => command,
         }
@@ -664,14 +764,26 @@ impl CmunitedBrain {
         let f = self.field;
         let goal = Vec2::new(f.half_length() + f.goal_depth / 2.0, 0.0);
         let seen = self.ball_for_skills(ball);
+        let params = &self.agreement.ball_handling;
         let action = skills::intercept(
             pose,
             &seen,
             goal,
             &self.bodies,
             self.model.top_speed,
-            &self.agreement.ball_handling,
-        );
+            params,
+        )
+        .or_else(|| {
+            // A pass in flight that does not cross the line to the goal: run to meet it.
+            self.flight.is_some().then(|| {
+                let rates = (
+                    self.model.cruise_speed,
+                    self.model.top_angular_speed() / 2.0,
+                );
+                let target = self.shot_target(seen.position);
+                skills::meet(pose, &seen, target, &self.bodies, rates, params)
+            })?
+        });
         let point = match action {
             Some(a) => a.point(),
             None => self.home(self.number).unwrap_or(pose.position),
@@ -1221,6 +1333,44 @@ mod tests {
         };
         model.opponents[0].position = behind.position + Vec2::new(-150.0, 0.0);
         assert_eq!(brain.contest(&model, &pose, &behind), None);
+    }
+
+    #[test]
+    fn a_played_pass_is_met_by_its_receiver_while_the_passer_goes_back() {
+        let profile = FieldProfile::Robocup97.profile();
+        let mut agreement = LockerRoom::cmunited97();
+        agreement.tactics.pass_flight_cone = 0.5;
+        // Robot 2 (midfielder) has just knocked the ball towards robot 3 (left forward).
+        let ball = LINEUP[2] + Vec2::new(90.0, 0.0);
+        let mut rolling = world(ball, &LINEUP, tracking::Situation::default());
+        let to_receiver = (LINEUP[3] - ball).normalize();
+        if let Some(b) = rolling.ball.as_mut() {
+            b.velocity = to_receiver * 700.0;
+        }
+        let mode_with = |agreement: &LockerRoom, number: usize, world: &WorldModel| {
+            let mut brain =
+                CmunitedBrain::new(number, agreement.clone(), Ablations::NONE, &profile);
+            brain.committed = Some((2, Kick::Pass { to: 3, value: 0.5 }));
+            brain.decide(world);
+            brain.thought().unwrap_or_default().mode
+        };
+        let mode = |number, world: &WorldModel| mode_with(&agreement, number, world);
+        assert_eq!(mode(3, &rolling).as_deref(), Some("auxiliary"));
+        assert_eq!(mode(2, &rolling).as_deref(), Some("inactive"));
+        assert_eq!(mode(4, &rolling).as_deref(), Some("inactive"));
+        // A ball rolling elsewhere is no pass in flight: the passer plays on.
+        let mut astray = rolling.clone();
+        if let Some(b) = astray.ball.as_mut() {
+            b.velocity = Vec2::new(0.0, -700.0);
+        }
+        assert_eq!(mode(2, &astray).as_deref(), Some("active"));
+        // Without passing (or with the cone at 0) no pass is followed.
+        let mut unfollowed = agreement.clone();
+        unfollowed.tactics.pass_flight_cone = 0.0;
+        assert_eq!(
+            mode_with(&unfollowed, 2, &rolling).as_deref(),
+            Some("active")
+        );
     }
 
     fn test_brain(profile: &Profile) -> CmunitedBrain {

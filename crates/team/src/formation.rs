@@ -88,6 +88,12 @@ pub struct Tactics {
     pub near_ball: f64,
     /// A pass aims this far ahead of the receiver (towards the goal), mm.
     pub pass_lead: f64,
+    /// A robot without a kicker knocks a pass so that the ball reaches the receiver at
+    /// this speed, mm/s (0: at full speed, as the paper's robots knocked every ball).
+    pub pass_arrival_speed: f64,
+    /// A played pass is followed (the receiver meets it, the passer goes back) while the
+    /// ball rolls within this angle of the receiver, rad (0: passes are not followed).
+    pub pass_flight_cone: f64,
     /// Shots aim at least this far inside the posts, mm.
     pub shot_post_margin: f64,
     /// How long before a stuck-ball restart a robot goes to wait behind the restart
@@ -150,6 +156,8 @@ impl Default for Tactics {
             inactive_follow: [0.288, 0.218],
             near_ball: 518.0,
             pass_lead: 150.0,
+            pass_arrival_speed: 0.0,
+            pass_flight_cone: 0.0,
             shot_post_margin: 80.0,
             restart_lead: 4.0,
             defender_guard: 0.15,

@@ -74,6 +74,28 @@ impl Modes {
     pub fn active(&self) -> Option<usize> {
         self.active
     }
+
+    /// Makes `robot` the active one, remembered for the next [`Modes::update`]: the
+    /// receiver of a pass in flight takes over the ball from its passer.
+    pub fn hand_over(&mut self, robot: usize) {
+        self.active = Some(robot);
+    }
+
+    /// The modes of `count` robots while a pass to `receiver` is in flight: the receiver
+    /// auxiliary, meeting the ball, every other robot inactive (the passer back to its
+    /// position); the receiver stays active for the next [`Modes::update`].
+    pub fn receiving(&mut self, count: usize, receiver: usize) -> Vec<Mode> {
+        self.active = Some(receiver);
+        (0..count)
+            .map(|i| {
+                if i == receiver {
+                    Mode::Auxiliary
+                } else {
+                    Mode::Inactive
+                }
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]
@@ -106,5 +128,17 @@ mod tests {
         // The active robot leaves play: the closest other takes over.
         m.update(&[None, Some(500.0), None], None, 50.0);
         assert_eq!(m.active(), Some(1));
+    }
+
+    #[test]
+    fn while_a_pass_is_in_flight_only_the_receiver_plays_and_then_keeps_the_ball() {
+        let mut m = Modes::default();
+        m.update(&[None, Some(100.0), Some(900.0)], Some(2), 50.0);
+        assert_eq!(m.active(), Some(1));
+        assert_eq!(m.receiving(3, 2), [Inactive, Inactive, Auxiliary]);
+        // The ball has reached the receiver: the passer, a little nearer, does not take
+        // it back within the hysteresis.
+        let modes = m.update(&[None, Some(280.0), Some(300.0)], None, 50.0);
+        assert_eq!(modes, [Inactive, Inactive, Active]);
     }
 }

@@ -523,7 +523,7 @@ fn act(
     model: &field::RobotModel,
 ) -> field::RobotCommand {
     let gains = match action {
-        skills::BallAction::GoTo(_) => *gains,
+        skills::BallAction::GoTo(_) | skills::BallAction::Through(_) => *gains,
         skills::BallAction::GoToAt(_, speed) => ControlGains {
             alpha: gains.alpha.min(speed.max(50.0)),
             ..*gains
