@@ -273,13 +273,7 @@ mod tests {
     }
 
     fn rolling_ball(position: Vec2, velocity: Vec2) -> BallEstimate {
-        BallEstimate {
-            position,
-            velocity,
-            lambda: 0.99,
-            time_step: 1.0 / 30.0,
-            covariance: [[0.0; 5]; 5],
-        }
+        BallEstimate::known(position, velocity, 0.99, 1.0 / 30.0)
     }
 
     const BODIES: Bodies = Bodies {

@@ -310,6 +310,10 @@ pub fn play(
             } else {
                 decided
             };
+            if command != decided {
+                // Held or kept away: the brain judges its motion by what was sent.
+                brain.sent(command);
+            }
             let (v, omega) = velocity(command, profile.robot.wheel_base);
             let kick = if config.kick && !(halted || keep_away) {
                 brain.kick(&model).map(|mm_per_s| mm_per_s / 1000.0)

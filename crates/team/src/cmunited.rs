@@ -22,7 +22,7 @@
 //! [`Ablations`] switch single ideas off to measure what each is worth.
 
 use crate::ablation::{Ablations, Idea};
-use crate::evaluation::{best_kick, kick_options, Kick};
+use crate::evaluation::{best_kick, kick_options, obstruction_free_index, Kick};
 use crate::formation::{LockerRoom, PositionClass, Tactics};
 use crate::goalkeeper::goalkeeper_target;
 use crate::modes::{Mode, Modes};
@@ -40,6 +40,9 @@ use tracking::{BallEstimate, Restart, RobotEstimate, WorldModel};
 /// How far past the ball a robot aims when it drives straight through it (contesting a
 /// crowded ball, the goalkeeper clearing), mm.
 const THROUGH_BALL: f64 = 200.0;
+
+/// How long a spin kick lasts, s (about a half turn of a VSS robot).
+const SPIN_TIME: f64 = 0.15;
 
 /// `command` slowed so that neither wheel turns faster than `speed` (mm/s).
 fn at_most(command: RobotCommand, speed: f64) -> RobotCommand {
@@ -163,6 +166,10 @@ struct CmunitedBrain {
     committed: Option<(usize, Kick)>,
     /// The pass the team has played and is following, if any.
     flight: Option<Flight>,
+    /// Since when the ball has stood still against this robot, and the spin kick under
+    /// way (until when, and its command).
+    jammed_since: Option<f64>,
+    spinning: Option<(f64, RobotCommand)>,
     ball_spec: BallSpec,
     /// The last frame's reasoning (seen attacking +x), and the side really attacked.
     thought: Thought,
@@ -261,6 +268,8 @@ impl CmunitedBrain {
             },
             committed: None,
             flight: None,
+            jammed_since: None,
+            spinning: None,
             ball_spec: profile.ball,
             thought: Thought::default(),
             attack_sign: 1.0,
@@ -383,7 +392,7 @@ impl CmunitedBrain {
             let aim = |k: &Kick| match *k {
                 Kick::Shot { value } => KickOption {
                     pass_to: None,
-                    aim: self.shot_target(ball.position),
+                    aim: self.shot_target(ball.position, &opponents),
                     value,
                 },
                 Kick::Pass { to, value } => KickOption {
@@ -515,7 +524,7 @@ impl CmunitedBrain {
                 .y
                 .clamp(-f.half_width() + r, f.half_width() - r),
         );
-        let u = (self.shot_target(spot) - spot)
+        let u = (self.shot_target(spot, &[]) - spot)
             .try_normalize(1e-9)
             .unwrap_or(Vec2::new(1.0, 0.0));
         let wait = spot - u * (self.bodies.robot_half_length + r + 15.0);
@@ -554,15 +563,32 @@ impl CmunitedBrain {
         Some(Vec2::new(home.x.min(-clear), home.y))
     }
 
-    /// Where a shot from `ball` aims: the goal's back, level with the ball but inside
-    /// the posts.
-    fn shot_target(&self, ball: Vec2) -> Vec2 {
+    /// Where a shot from `ball` aims, at the goal's back: straight (level with the ball,
+    /// inside the posts), or, with `shot_aims` points spread across the mouth, the one whose
+    /// path the `opponents` obstruct least by the obstruction-free index (straight on a
+    /// tie): a goalkeeper that stands level with the ball blocks the straight shot.
+    fn shot_target(&self, ball: Vec2, opponents: &[Vec2]) -> Vec2 {
         let f = self.field;
         let inside = f.goal_width / 2.0 - self.tactics().shot_post_margin;
-        Vec2::new(
-            f.half_length() + f.goal_depth / 2.0,
-            ball.y.clamp(-inside, inside),
-        )
+        let x = f.half_length() + f.goal_depth / 2.0;
+        let straight = Vec2::new(x, ball.y.clamp(-inside, inside));
+        let aims = self.tactics().shot_aims;
+        if aims < 2 || opponents.is_empty() {
+            return straight;
+        }
+        let params = self.agreement.evaluation.params();
+        let open = |aim: Vec2| obstruction_free_index(ball, aim, opponents, &params);
+        (0..aims)
+            .map(|k| Vec2::new(x, -inside + 2.0 * inside * k as f64 / (aims - 1) as f64))
+            .fold((open(straight), straight), |best, aim| {
+                let value = open(aim);
+                if value > best.0 * (1.0 + 1e-9) {
+                    (value, aim)
+                } else {
+                    best
+                }
+            })
+            .1
     }
 
     /// How far robot `r` is from the ball, counting the detour to get behind it.
@@ -672,6 +698,7 @@ impl CmunitedBrain {
         let f = self.field;
         let goal = Vec2::new(f.half_length() + f.goal_depth / 2.0, 0.0);
         let clear_line = -f.half_length() + self.tactics().clear_depth;
+        let opponents: Vec<Vec2> = world.opponents.iter().map(|r| r.position).collect();
         // An opponent dribbling the ball towards our goal (touching it, on its far side)
         // cannot be stopped head-on: knock the ball sideways off its line instead. A robot
         // with a kicker plays its kick (the kicker's shots and clearances): on the SSL
@@ -700,7 +727,7 @@ impl CmunitedBrain {
                 .robot(to as u8)
                 .map(|r| r.position + Vec2::new(self.tactics().pass_lead, 0.0))
                 .unwrap_or(goal),
-            _ => self.shot_target(ball.position),
+            _ => self.shot_target(ball.position, &opponents),
         };
         // A pass knocked by a robot without a kicker goes at the speed that brings the
         // ball to the receiver at `pass_arrival_speed` (0: full speed, as the paper's).
@@ -716,6 +743,11 @@ impl CmunitedBrain {
             }
             _ => None,
         };
+        if let Some(spin) = self.spin(pose, ball) {
+            self.thought.spinning = true;
+            self.last_command = spin;
+            return spin;
+        }
         if let Some(through) = self.contest(world, pose, ball) {
             self.thought.contesting = true;
             return self.drive(me, pose, through, None, &[], false);
@@ -738,6 +770,51 @@ impl CmunitedBrain {
             }
             _ => command,
         }
+    }
+
+    /// The spin kick of VSS teams (`spin_after`): a robot without a kicker that has
+    /// touched a ball standing still for that long (jammed between robots or against a
+    /// wall) spins in place for [`SPIN_TIME`] at its top turning speed, the way round
+    /// that sweeps the ball towards the opponents' goal. `None`: no spin.
+    fn spin(&mut self, pose: &Pose, ball: &BallEstimate) -> Option<RobotCommand> {
+        let after = self.tactics().spin_after;
+        if after <= 0.0 || self.model.kick_speed.is_some() {
+            return None;
+        }
+        if let Some((until, spin)) = self.spinning {
+            if self.now < until {
+                return Some(spin);
+            }
+            self.spinning = None;
+            self.jammed_since = None;
+        }
+        let rel = ball.position - pose.position;
+        let touching = rel.norm() < self.bodies.robot_radius + self.bodies.ball_radius + 10.0;
+        let still = ball.velocity.norm() < self.agreement.ball_handling.still_speed;
+        if !(touching && still) {
+            self.jammed_since = None;
+            return None;
+        }
+        let since = *self.jammed_since.get_or_insert(self.now);
+        if self.now - since < after {
+            return None;
+        }
+        // A counter-clockwise turn pushes the ball along `rel` turned a quarter left.
+        let towards = Vec2::new(self.field.half_length(), 0.0) - ball.position;
+        let sense = if Vec2::new(-rel.y, rel.x).dot(&towards) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
+        let spin = within_limits(
+            RobotCommand::Velocity {
+                v: 0.0,
+                omega: sense * self.model.top_angular_speed(),
+            },
+            &self.model,
+        );
+        self.spinning = Some((self.now + SPIN_TIME, spin));
+        Some(spin)
     }
 
     /// Where to drive straight through a ball that opponents crowd (`contest_radius`),
@@ -780,7 +857,7 @@ impl CmunitedBrain {
                     self.model.cruise_speed,
                     self.model.top_angular_speed() / 2.0,
                 );
-                let target = self.shot_target(seen.position);
+                let target = self.shot_target(seen.position, &[]);
                 skills::meet(pose, &seen, target, &self.bodies, rates, params)
             })?
         });
@@ -978,6 +1055,10 @@ impl Brain for CmunitedBrain {
         Some(self.thought.clone().turned(self.attack_sign))
     }
 
+    fn sent(&mut self, command: RobotCommand) {
+        self.last_command = command;
+    }
+
     fn kick(&mut self, world: &WorldModel) -> Option<f64> {
         self.model.kick_speed?;
         // The thought in field coordinates, as the world model's.
@@ -995,13 +1076,12 @@ mod tests {
     #[test]
     fn without_prediction_the_skills_see_a_ball_standing_still() {
         let profile = FieldProfile::Robocup97.profile();
-        let ball = BallEstimate {
-            position: Vec2::new(100.0, 0.0),
-            velocity: Vec2::new(500.0, 0.0),
-            lambda: 0.99,
-            time_step: 1.0 / 30.0,
-            covariance: [[0.0; 5]; 5],
-        };
+        let ball = BallEstimate::known(
+            Vec2::new(100.0, 0.0),
+            Vec2::new(500.0, 0.0),
+            0.99,
+            1.0 / 30.0,
+        );
         let brain = CmunitedBrain {
             without: Ablations::NONE.without(Idea::Prediction),
             ..test_brain(&profile)
@@ -1018,13 +1098,7 @@ mod tests {
             field: profile.field,
             team: field::TeamColor::Blue,
             attack_sign: 1.0,
-            ball: Some(BallEstimate {
-                position: ball,
-                velocity: Vec2::zeros(),
-                lambda: 0.99,
-                time_step: 1.0 / 30.0,
-                covariance: [[0.0; 5]; 5],
-            }),
+            ball: Some(BallEstimate::known(ball, Vec2::zeros(), 0.99, 1.0 / 30.0)),
             ours: ours
                 .iter()
                 .enumerate()
@@ -1371,6 +1445,92 @@ mod tests {
             mode_with(&unfollowed, 2, &rolling).as_deref(),
             Some("active")
         );
+    }
+
+    #[test]
+    fn a_shot_aims_past_a_goalkeeper_level_with_the_ball() {
+        let profile = FieldProfile::Robocup97.profile();
+        let mut agreement = LockerRoom::cmunited97();
+        agreement.tactics.shot_aims = 9;
+        let brain = CmunitedBrain::new(1, agreement.clone(), Ablations::NONE, &profile);
+        let ball = Vec2::new(1000.0, 100.0);
+        let straight = brain.shot_target(ball, &[]);
+        assert_eq!(straight.y, 100.0);
+        let keeper = Vec2::new(1330.0, 100.0);
+        let aim = brain.shot_target(ball, &[keeper]);
+        assert!(aim.y < -100.0, "{aim:?}");
+        assert_eq!(aim.x, straight.x);
+        // Nobody near the shot's path: straight, as with one aim.
+        let far = Vec2::new(-1000.0, 0.0);
+        assert_eq!(brain.shot_target(ball, &[far]), straight);
+        agreement.tactics.shot_aims = 1;
+        let one = CmunitedBrain::new(1, agreement, Ablations::NONE, &profile);
+        assert_eq!(one.shot_target(ball, &[keeper]), straight);
+    }
+
+    #[test]
+    fn a_robot_held_still_by_the_referee_does_not_count_itself_stuck() {
+        let profile = FieldProfile::Robocup97.profile();
+        // The left forward, far from the ball, wants to drive to its place; the
+        // referee's hold keeps it still for a second.
+        let ball = Vec2::new(-600.0, -500.0);
+        let held = |told: bool| {
+            let mut brain =
+                CmunitedBrain::new(3, LockerRoom::cmunited97(), Ablations::NONE, &profile);
+            let mut unstuck = false;
+            for k in 0..45 {
+                let mut lineup = LINEUP;
+                lineup[3] = Vec2::new(-1100.0, 600.0);
+                let mut w = world(ball, &lineup, tracking::Situation::default());
+                w.t = 1.0 + k as f64 / 30.0;
+                brain.decide(&w);
+                unstuck |= brain.thought().unwrap_or_default().unsticking;
+                if told {
+                    brain.sent(RobotCommand::STOP);
+                }
+            }
+            unstuck
+        };
+        assert!(held(false), "a brain not told of the hold backs off");
+        assert!(!held(true), "a brain told of the hold waits");
+    }
+
+    #[test]
+    fn a_ball_jammed_against_the_active_robot_is_swept_goalwards_by_a_spin() {
+        let profile = FieldProfile::Robocup97.profile();
+        let mut agreement = LockerRoom::cmunited97();
+        agreement.tactics.spin_after = 0.3;
+        let mut lineup = LINEUP;
+        lineup[2] = Vec2::new(0.0, 0.0);
+        // The ball touches the midfielder's front, a little to its left.
+        let ball = Vec2::new(80.0, 30.0);
+        let mut brain = CmunitedBrain::new(2, agreement, Ablations::NONE, &profile);
+        let mut spins = Vec::new();
+        for k in 0..20 {
+            let mut w = world(ball, &lineup, tracking::Situation::default());
+            w.t = 1.0 + k as f64 / 30.0;
+            let command = brain.decide(&w);
+            let thought = brain.thought().unwrap_or_default();
+            assert_eq!(thought.mode.as_deref(), Some("active"));
+            if thought.spinning {
+                spins.push((k, command.wheel_speeds(profile.robot.wheel_base)));
+            }
+        }
+        let (first, (left, right)) = spins.first().copied().unwrap_or_else(|| panic!("no spin"));
+        assert!((9..=11).contains(&first), "spun at frame {first}");
+        // Clockwise: the ball's side of the front sweeps right, towards the goal's centre.
+        assert!(
+            left > 0.0 && right < 0.0 && (left + right).abs() < 1e-9,
+            "{left} {right}"
+        );
+        // Without the setting, no spin.
+        let mut plain = CmunitedBrain::new(2, LockerRoom::cmunited97(), Ablations::NONE, &profile);
+        for k in 0..20 {
+            let mut w = world(ball, &lineup, tracking::Situation::default());
+            w.t = 1.0 + k as f64 / 30.0;
+            plain.decide(&w);
+            assert!(!plain.thought().unwrap_or_default().spinning);
+        }
     }
 
     fn test_brain(profile: &Profile) -> CmunitedBrain {

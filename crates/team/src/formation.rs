@@ -96,6 +96,9 @@ pub struct Tactics {
     pub pass_flight_cone: f64,
     /// Shots aim at least this far inside the posts, mm.
     pub shot_post_margin: f64,
+    /// Shots weigh this many aims spread across the goal mouth and take the least
+    /// obstructed (0 or 1: straight at the goal, level with the ball).
+    pub shot_aims: usize,
     /// How long before a stuck-ball restart a robot goes to wait behind the restart
     /// spot, s (0: no set play).
     pub restart_lead: f64,
@@ -137,6 +140,10 @@ pub struct Tactics {
     pub contest_radius: f64,
     /// How far off straight upfield the ball may lie for a contest, rad.
     pub contest_within: f64,
+    /// A robot without a kicker that has touched a ball standing still this long spins
+    /// in place to sweep it towards the opponents' goal (the VSS teams' spin kick), s
+    /// (0: never).
+    pub spin_after: f64,
     /// Instead of going for the ball, the supporter screens it: it stands this far from
     /// the ball on the line from the ball to the own goal, so that an opponent dribbling
     /// at the goal runs into it, mm (0: it goes for the ball).
@@ -159,6 +166,7 @@ impl Default for Tactics {
             pass_arrival_speed: 0.0,
             pass_flight_cone: 0.0,
             shot_post_margin: 80.0,
+            shot_aims: 0,
             restart_lead: 4.0,
             defender_guard: 0.15,
             defender_spread: 120.0,
@@ -174,6 +182,7 @@ impl Default for Tactics {
             support_count: 1,
             contest_radius: 0.0,
             contest_within: 1.0,
+            spin_after: 0.0,
             support_screen: 0.0,
             stop_below_confidence: 0.1,
         }

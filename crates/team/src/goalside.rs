@@ -107,6 +107,13 @@ impl Brain for GoalsideBrain {
         let command = self.jam.filter(world.t, me.position, wanted);
         within_limits(command, &self.model)
     }
+
+    fn sent(&mut self, command: RobotCommand) {
+        // Held still by the caller: not driven, so not jammed.
+        if command == RobotCommand::STOP {
+            self.jam.still = None;
+        }
+    }
 }
 
 /// Where to drive, and whether to drive through it at full speed: through the ball when

@@ -63,6 +63,16 @@ pub trait Brain: Send {
         let _ = world;
         None
     }
+
+    /// The command really sent for this frame, when the caller sent another than the
+    /// one decided (a referee holding play stops the robots; the SSL rules keep them
+    /// away from the ball at a stoppage). A brain that judges its own motion by its
+    /// commands (unsticking: "commanded but not moving") must judge it by what the
+    /// wheels were told, or a robot held still at a restart counts as stuck and backs
+    /// away from the ball at the restart's start.
+    fn sent(&mut self, command: RobotCommand) {
+        let _ = command;
+    }
 }
 
 /// One robot's reasoning in the last frame, in field coordinates (mm): what the viewer
@@ -89,6 +99,9 @@ pub struct Thought {
     /// It drives straight through a ball that opponents crowd (`contest_radius`).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub contesting: bool,
+    /// It spins in place to sweep a jammed ball away (`spin_after`).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub spinning: bool,
     /// The active robot's kick: the chosen one and every alternative it weighed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kick: Option<KickThought>,

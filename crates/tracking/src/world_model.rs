@@ -19,6 +19,18 @@ pub struct BallEstimate {
 }
 
 impl BallEstimate {
+    /// A ball known exactly (zero covariance): at `position` with `velocity` (mm/s),
+    /// slowing by `lambda` every `time_step` seconds. For scenarios and tests.
+    pub fn known(position: Vec2, velocity: Vec2, lambda: f64, time_step: f64) -> BallEstimate {
+        BallEstimate {
+            position,
+            velocity,
+            lambda,
+            time_step,
+            covariance: [[0.0; 5]; 5],
+        }
+    }
+
     /// Where the ball will be `seconds` from now: the paper's closed-form prediction.
     pub fn predict(&self, seconds: f64) -> Vec2 {
         ball_filter::predict(

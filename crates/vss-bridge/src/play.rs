@@ -435,6 +435,12 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
                 }
             })
             .collect();
+        if state == RefState::Still {
+            // Held still: the brains judge their motion by the stop really sent.
+            for (brain, &c) in squad.brains.iter_mut().zip(&sent) {
+                brain.sent(c);
+            }
+        }
         let commands: Vec<vss::Command> = sent
             .iter()
             .enumerate()
