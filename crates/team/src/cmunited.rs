@@ -201,10 +201,9 @@ fn attacking_plus_x(world: &WorldModel) -> WorldModel {
     }
 }
 
-/// A pass in flight: `from` knocked the ball towards `to`; followed until `until` (s).
+/// A pass in flight towards robot `to`, followed until `until` (s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Flight {
-    from: usize,
     to: usize,
     until: f64,
 }
@@ -392,7 +391,7 @@ impl CmunitedBrain {
             let aim = |k: &Kick| match *k {
                 Kick::Shot { value } => KickOption {
                     pass_to: None,
-                    aim: self.shot_target(ball.position, &opponents),
+                    aim: self.shot_target(ball.position, &world.opponents),
                     value,
                 },
                 Kick::Pass { to, value } => KickOption {
@@ -494,7 +493,6 @@ impl CmunitedBrain {
         // A rolling ball slows: give it twice the time it would take at today's speed.
         let limit = self.agreement.ball_handling.max_intercept_time + 1.0;
         self.flight = Some(Flight {
-            from,
             to,
             until: world.t + (2.0 * eta + 0.5).min(limit),
         });
@@ -567,7 +565,7 @@ impl CmunitedBrain {
     /// inside the posts), or, with `shot_aims` points spread across the mouth, the one whose
     /// path the `opponents` obstruct least by the obstruction-free index (straight on a
     /// tie): a goalkeeper that stands level with the ball blocks the straight shot.
-    fn shot_target(&self, ball: Vec2, opponents: &[Vec2]) -> Vec2 {
+    fn shot_target(&self, ball: Vec2, opponents: &[RobotEstimate]) -> Vec2 {
         let f = self.field;
         let inside = f.goal_width / 2.0 - self.tactics().shot_post_margin;
         let x = f.half_length() + f.goal_depth / 2.0;
@@ -577,7 +575,8 @@ impl CmunitedBrain {
             return straight;
         }
         let params = self.agreement.evaluation.params();
-        let open = |aim: Vec2| obstruction_free_index(ball, aim, opponents, &params);
+        let opponents: Vec<Vec2> = opponents.iter().map(|r| r.position).collect();
+        let open = |aim: Vec2| obstruction_free_index(ball, aim, &opponents, &params);
         (0..aims)
             .map(|k| Vec2::new(x, -inside + 2.0 * inside * k as f64 / (aims - 1) as f64))
             .fold((open(straight), straight), |best, aim| {
@@ -698,7 +697,6 @@ impl CmunitedBrain {
         let f = self.field;
         let goal = Vec2::new(f.half_length() + f.goal_depth / 2.0, 0.0);
         let clear_line = -f.half_length() + self.tactics().clear_depth;
-        let opponents: Vec<Vec2> = world.opponents.iter().map(|r| r.position).collect();
         // An opponent dribbling the ball towards our goal (touching it, on its far side)
         // cannot be stopped head-on: knock the ball sideways off its line instead. A robot
         // with a kicker plays its kick (the kicker's shots and clearances): on the SSL
@@ -727,7 +725,7 @@ impl CmunitedBrain {
                 .robot(to as u8)
                 .map(|r| r.position + Vec2::new(self.tactics().pass_lead, 0.0))
                 .unwrap_or(goal),
-            _ => self.shot_target(ball.position, &opponents),
+            _ => self.shot_target(ball.position, &world.opponents),
         };
         // A pass knocked by a robot without a kicker goes at the speed that brings the
         // ball to the receiver at `pass_arrival_speed` (0: full speed, as the paper's).
@@ -1089,6 +1087,14 @@ mod tests {
         assert_eq!(brain.ball_for_skills(&ball).velocity, Vec2::zeros());
         let brain = test_brain(&profile);
         assert_eq!(brain.ball_for_skills(&ball).velocity, ball.velocity);
+    }
+
+    /// [`world`] at frame `k` of a game at 30 frames a second from t = 1 s.
+    fn world_at_frame(ball: Vec2, ours: &[Vec2], k: usize) -> WorldModel {
+        WorldModel {
+            t: 1.0 + k as f64 / 30.0,
+            ..world(ball, ours, tracking::Situation::default())
+        }
     }
 
     fn world(ball: Vec2, ours: &[Vec2], situation: tracking::Situation) -> WorldModel {
@@ -1456,13 +1462,19 @@ mod tests {
         let ball = Vec2::new(1000.0, 100.0);
         let straight = brain.shot_target(ball, &[]);
         assert_eq!(straight.y, 100.0);
-        let keeper = Vec2::new(1330.0, 100.0);
+        let opponent = |x, y| RobotEstimate {
+            id: field::RobotId::new(field::TeamColor::Yellow, 0),
+            position: Vec2::new(x, y),
+            heading: Some(0.0),
+            velocity: Vec2::zeros(),
+            confidence: 1.0,
+        };
+        let keeper = opponent(1330.0, 100.0);
         let aim = brain.shot_target(ball, &[keeper]);
         assert!(aim.y < -100.0, "{aim:?}");
         assert_eq!(aim.x, straight.x);
         // Nobody near the shot's path: straight, as with one aim.
-        let far = Vec2::new(-1000.0, 0.0);
-        assert_eq!(brain.shot_target(ball, &[far]), straight);
+        assert_eq!(brain.shot_target(ball, &[opponent(-1000.0, 0.0)]), straight);
         agreement.tactics.shot_aims = 1;
         let one = CmunitedBrain::new(1, agreement, Ablations::NONE, &profile);
         assert_eq!(one.shot_target(ball, &[keeper]), straight);
@@ -1481,9 +1493,7 @@ mod tests {
             for k in 0..45 {
                 let mut lineup = LINEUP;
                 lineup[3] = Vec2::new(-1100.0, 600.0);
-                let mut w = world(ball, &lineup, tracking::Situation::default());
-                w.t = 1.0 + k as f64 / 30.0;
-                brain.decide(&w);
+                brain.decide(&world_at_frame(ball, &lineup, k));
                 unstuck |= brain.thought().unwrap_or_default().unsticking;
                 if told {
                     brain.sent(RobotCommand::STOP);
@@ -1507,9 +1517,7 @@ mod tests {
         let mut brain = CmunitedBrain::new(2, agreement, Ablations::NONE, &profile);
         let mut spins = Vec::new();
         for k in 0..20 {
-            let mut w = world(ball, &lineup, tracking::Situation::default());
-            w.t = 1.0 + k as f64 / 30.0;
-            let command = brain.decide(&w);
+            let command = brain.decide(&world_at_frame(ball, &lineup, k));
             let thought = brain.thought().unwrap_or_default();
             assert_eq!(thought.mode.as_deref(), Some("active"));
             if thought.spinning {
@@ -1526,9 +1534,7 @@ mod tests {
         // Without the setting, no spin.
         let mut plain = CmunitedBrain::new(2, LockerRoom::cmunited97(), Ablations::NONE, &profile);
         for k in 0..20 {
-            let mut w = world(ball, &lineup, tracking::Situation::default());
-            w.t = 1.0 + k as f64 / 30.0;
-            plain.decide(&w);
+            plain.decide(&world_at_frame(ball, &lineup, k));
             assert!(!plain.thought().unwrap_or_default().spinning);
         }
     }
