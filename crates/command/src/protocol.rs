@@ -105,6 +105,9 @@ impl AgentCommand {
         let (kind, a, b) = match self.command {
             RobotCommand::Velocity { v, omega } => (0, v, omega),
             RobotCommand::Wheels { left, right } => (1, left, right),
+            // Version 1 carries two numbers, for the paper's differential drives: an omni
+            // robot's command travels as its forward and turning parts.
+            RobotCommand::Local { forward, omega, .. } => (0, forward, omega),
         };
         out[7] = kind;
         out[8..16].copy_from_slice(&self.seq.to_le_bytes());

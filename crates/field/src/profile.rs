@@ -235,6 +235,11 @@ pub struct RobotModel {
     /// The fastest kick of the robot's kicker, mm/s; `None` for robots without one (the
     /// CMUnited-97 and VSS robots knock the ball by driving through it).
     pub kick_speed: Option<f64>,
+    /// The robot drives in any direction (the SSL robot's omni wheels) and takes
+    /// [`crate::RobotCommand::Local`] with a sideways part; `false` for the paper's and
+    /// VSS's differential drives.
+    #[serde(default)]
+    pub omni: bool,
 }
 
 impl RobotModel {
@@ -356,6 +361,7 @@ impl Profile {
             traction: 0.8,
             command_timeout: 0.5,
             kick_speed: None,
+            omni: false,
         };
         // FIRASim's robot: a 75 mm cube with 20 mm wheels on the body's sides, 1 kg. Its
         // speed is VSS's (about 1.5 m/s), kept under the association bound of 30 mm a
@@ -374,11 +380,13 @@ impl Profile {
             traction: 0.8,
             command_timeout: 0.5,
             kick_speed: None,
+            omni: false,
         };
-        // An SSL robot driven as a differential-drive robot: wheels at its rim (160 mm
-        // apart on a 180 mm body) and the speed and acceleration of today's SSL robots,
-        // of the order of 2 m/s and 3 m/s^2 (grSim's and real ones go faster still), and a
-        // kicker up to the rules' 6.5 m/s.
+        // An SSL robot: omni wheels, so it drives in any direction; its forward and
+        // turning parts as a differential drive's with wheels at its rim (160 mm apart on a
+        // 180 mm body); the speed and acceleration of today's SSL robots, of the order of
+        // 2 m/s and 3 m/s^2 (grSim's and real ones go faster still), and a kicker up to the
+        // rules' 6.5 m/s.
         let ssl_robot = RobotModel {
             wheel_base: 160.0,
             wheel_radius: None,
@@ -390,6 +398,7 @@ impl Profile {
             traction: 0.8,
             command_timeout: 0.5,
             kick_speed: Some(6500.0),
+            omni: true,
         };
         let cmunited_frames = Frames {
             player: RobotFrame::Base,

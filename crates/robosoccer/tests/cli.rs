@@ -174,8 +174,22 @@ fn latency_is_named_in_the_report_and_a_bad_spec_is_refused() {
         &["later", "--latency"],
     );
     assert_refused(
-        &["play", "--team", "blue", "--record", "game.jsonl"],
-        &["--record", "--simulator firasim"],
+        &["play", "--team", "blue", "--vss-referee", "127.0.0.1:0"],
+        &["--vss-referee", "--simulator firasim"],
+    );
+    assert_refused(
+        &[
+            "play",
+            "--team",
+            "blue",
+            "--vision",
+            "127.0.0.1:0",
+            "--referee",
+            "127.0.0.1:0",
+            "--record",
+            "/nonexistent-dir/game.jsonl",
+        ],
+        &["/nonexistent-dir/game.jsonl"],
     );
     assert_refused(
         &[

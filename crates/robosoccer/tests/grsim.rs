@@ -294,7 +294,7 @@ fn inner_conventions() {
 }
 
 /// A referee of the least kind, as the test's own thread: the goals grSim's vision shows
-/// (the ball past a goal line between the posts), and a ball that left the field, or has
+/// (the whole ball past a goal line between the posts, counted at once), and a ball that left the field, or has
 /// not moved 50 mm for 5 s (the 1997 rules' stuck ball, sooner), put back on the centre
 /// spot (grSim leaves it where it stopped). Stops when `stop` is set.
 fn referee(stop: std::sync::Arc<std::sync::atomic::AtomicBool>) -> [u32; 2] {
@@ -317,22 +317,25 @@ fn referee(stop: std::sync::Arc<std::sync::atomic::AtomicBool>) -> [u32; 2] {
             continue;
         };
         let outside = ball.x.abs() > half_length + 30.0 || ball.y.abs() > half_width + 30.0;
+        // The whole ball over a goal line between the posts: a goal at once (a hard
+        // shot bounces off grSim's goal wall and out again within half a second).
+        let in_goal = ball.x.abs() > half_length + 22.0 && ball.y.abs() < half_goal;
         let (x0, y0, since_still) = *still.get_or_insert((ball.x, ball.y, Instant::now()));
         if (ball.x - x0).hypot(ball.y - y0) > 50.0 {
             still = None;
         }
         let stuck = still.is_some() && since_still.elapsed() > Duration::from_secs(5);
-        if !outside && !stuck {
+        if !outside && !stuck && !in_goal {
             out_since = None;
             continue;
         }
         let since = *out_since.get_or_insert_with(Instant::now);
-        // Give the ball a moment to settle (and a goal to be seen) before placing it.
-        if outside && since.elapsed() < Duration::from_millis(500) {
+        // Give a ball out of play a moment to settle before placing it.
+        if outside && !in_goal && since.elapsed() < Duration::from_millis(500) {
             continue;
         }
         still = None;
-        if ball.x.abs() > half_length && ball.y.abs() < half_goal {
+        if in_goal {
             // Blue defends -x: a ball in the +x goal is blue's goal.
             goals[usize::from(ball.x < 0.0)] += 1;
         }

@@ -3,6 +3,7 @@
 
 use serde_json::Value;
 use std::net::UdpSocket;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 
 fn free_port() -> u16 {
@@ -13,23 +14,33 @@ fn free_port() -> u16 {
         .port()
 }
 
-/// A `robosoccer play` client printing its report as JSON.
-fn spawn_play(team: &str, name: &str, vision: &str, referee: &str, commands: &str) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_robosoccer"))
-        .args([
-            "play",
-            "--team",
-            team,
-            "--team-name",
-            name,
-            "--vision",
-            vision,
-            "--referee",
-            referee,
-            "--commands",
-            commands,
-            "--json",
-        ])
+/// A `robosoccer play` client printing its report as JSON, recording the game where
+/// `record` says.
+fn spawn_play(
+    team: &str,
+    name: &str,
+    [vision, referee, commands]: [&str; 3],
+    record: Option<&Path>,
+) -> Child {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_robosoccer"));
+    command.args([
+        "play",
+        "--team",
+        team,
+        "--team-name",
+        name,
+        "--vision",
+        vision,
+        "--referee",
+        referee,
+        "--commands",
+        commands,
+        "--json",
+    ]);
+    if let Some(path) = record {
+        command.arg("--record").arg(path);
+    }
+    command
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
@@ -37,14 +48,14 @@ fn spawn_play(team: &str, name: &str, vision: &str, referee: &str, commands: &st
 }
 
 /// Plays `seconds` of `field` through `sim --serve` (six times real time) with a cmunited
-/// and a chaser client, retried on other ports when a port was taken; the server's and
-/// the clients' reports.
-fn ssl_play(field: &str, seconds: u32) -> (Value, [Value; 2]) {
+/// and a chaser client (the cmunited one recording the game where `record` says),
+/// retried on other ports when a port was taken; the server's and the clients' reports.
+fn ssl_play(field: &str, seconds: u32, record: Option<&Path>) -> (Value, [Value; 2]) {
     // A free port found by binding and letting go can be taken by another test's
     // ephemeral socket before the simulator binds it: then the game is played again on
     // other ports.
     for attempt in 1..=3 {
-        match ssl_play_once(field, seconds) {
+        match ssl_play_once(field, seconds, record) {
             Ok(reports) => return reports,
             Err(reason) if attempt < 3 => eprintln!("attempt {attempt}: {reason}"),
             Err(reason) => panic!("{reason}"),
@@ -53,12 +64,16 @@ fn ssl_play(field: &str, seconds: u32) -> (Value, [Value; 2]) {
     unreachable!("the last attempt panics")
 }
 
-fn ssl_play_once(field: &str, seconds: u32) -> Result<(Value, [Value; 2]), String> {
+fn ssl_play_once(
+    field: &str,
+    seconds: u32,
+    record: Option<&Path>,
+) -> Result<(Value, [Value; 2]), String> {
     let bin = env!("CARGO_BIN_EXE_robosoccer");
     let [vb, vy, rb, ry, cb, cy] = [0; 6].map(|_| format!("127.0.0.1:{}", free_port()));
     // The clients listen first, then the simulator plays at six times real time.
-    let mut blue = spawn_play("blue", "cmunited", &vb, &rb, &cb);
-    let mut yellow = spawn_play("yellow", "chaser", &vy, &ry, &cy);
+    let mut blue = spawn_play("blue", "cmunited", [&vb, &rb, &cb], record);
+    let mut yellow = spawn_play("yellow", "chaser", [&vy, &ry, &cy], None);
     std::thread::sleep(std::time::Duration::from_millis(300));
     let serve = Command::new(bin)
         .args([
@@ -106,7 +121,7 @@ fn ssl_play_once(field: &str, seconds: u32) -> Result<(Value, [Value; 2]), Strin
 
 #[test]
 fn two_ssl_clients_play_a_minute_through_our_ssl_simulator() {
-    let (served, clients) = ssl_play("robocup97", 60);
+    let (served, clients) = ssl_play("robocup97", 60, None);
     assert_eq!(served["frames"], 1800);
     assert_eq!(served["bad_datagrams"], 0);
     for i in 0..2 {
@@ -136,8 +151,11 @@ fn two_ssl_clients_play_a_minute_through_our_ssl_simulator() {
 }
 
 #[test]
-fn ssl_clients_kick_in_our_ssl_simulator_on_the_ssl_field() {
-    let (served, clients) = ssl_play("ssl-b", 30);
+fn ssl_clients_kick_in_our_ssl_simulator_on_the_ssl_field_and_a_game_is_recorded() {
+    let dir = std::env::temp_dir().join(format!("ssl-record-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path: PathBuf = dir.join("game.jsonl");
+    let (served, clients) = ssl_play("ssl-b", 30, Some(&path));
     for (i, report) in clients.iter().enumerate() {
         assert_eq!(report["field"], "ssl-b", "{report}");
         // Each team asked for kicks, and the simulator kicked the ball for some of them
@@ -145,6 +163,23 @@ fn ssl_clients_kick_in_our_ssl_simulator_on_the_ssl_field() {
         assert!(report["kick_commands"].as_u64().unwrap() > 0, "{report}");
         assert!(served["kicks"][i].as_u64().unwrap() > 0, "{served}");
     }
+    // The cmunited client's game reads back in the viewer, a frame for each written,
+    // with its robots' modes and what the simulator's vision reported.
+    let recorded = clients[0]["recorded_frames"].as_u64().unwrap();
+    assert!(recorded > 400, "{}", clients[0]);
+    let recording = viewer::load_recording(&path).unwrap();
+    assert_eq!(recording.frames.len() as u64, recorded);
+    assert_eq!(recording.scene.teams[0], "cmunited");
+    assert!(recording.scene.title.contains("SSL simulator"));
+    let last = recording.frames.last().unwrap();
+    assert!(last.detections.is_some());
+    let mode = |r: &viewer::RobotView| r.thought.as_ref().and_then(|t| t.mode.clone());
+    assert!(
+        last.robots.iter().any(|r| mode(r).is_some()),
+        "{:?}",
+        last.robots
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -280,8 +315,8 @@ fn lockstep_serving_with_camera_vision_loses_no_frame_at_full_speed() {
     let bin = env!("CARGO_BIN_EXE_robosoccer");
     let [vb, vy, rb, ry, cb, cy, sc, gs] = [0; 8].map(|_| format!("127.0.0.1:{}", free_port()));
     let clients = [
-        spawn_play("blue", "cmunited", &vb, &rb, &cb),
-        spawn_play("yellow", "cmunited", &vy, &ry, &cy),
+        spawn_play("blue", "cmunited", [&vb, &rb, &cb], None),
+        spawn_play("yellow", "cmunited", [&vy, &ry, &cy], None),
     ];
     std::thread::sleep(std::time::Duration::from_millis(300));
     let serve = Command::new(bin)

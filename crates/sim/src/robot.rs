@@ -1,7 +1,8 @@
 //! The differential-drive robot: two wheels on one axis, each with a speed controller
 //! whose acceleration is bounded, pushing the body with no more force than the tyres'
 //! traction allows. Lateral slip is resisted by the same tyre friction, which is what
-//! makes the robot non-holonomic.
+//! makes the robot non-holonomic. An omnidirectional robot ([`RobotModel::omni`], the SSL
+//! robot) drives the same way plus a sideways speed controller with the same bound.
 
 use field::{RobotCommand, RobotModel};
 
@@ -16,6 +17,8 @@ pub(crate) struct Drive {
     command_time: f64,
     /// Current wheel speed set points (left, right), mm/s.
     wheels: (f64, f64),
+    /// Current sideways speed set point, mm/s (0 for a differential drive).
+    sideways: f64,
     /// Fixed calibration error of each wheel (multiplier close to 1), seeded.
     gains: (f64, f64),
 }
@@ -36,6 +39,7 @@ impl Drive {
             command: RobotCommand::STOP,
             command_time: f64::NEG_INFINITY,
             wheels: (0.0, 0.0),
+            sideways: 0.0,
             gains,
         }
     }
@@ -48,18 +52,24 @@ impl Drive {
     /// Stops the wheels at once (used when the referee places a robot).
     pub fn reset(&mut self) {
         self.wheels = (0.0, 0.0);
+        self.sideways = 0.0;
         self.command = RobotCommand::STOP;
     }
 
     /// The wheel speeds the controllers aim at now: the held command, clamped to the top
     /// speed, or zero if the command is older than the timeout.
-    fn targets(&self, model: &RobotModel, now: f64) -> (f64, f64) {
+    fn targets(&self, model: &RobotModel, now: f64) -> (f64, f64, f64) {
         if now - self.command_time > model.command_timeout {
-            return (0.0, 0.0);
+            return (0.0, 0.0, 0.0);
         }
         let (l, r) = self.command.wheel_speeds(model.wheel_base);
         let top = model.top_speed;
-        (l.clamp(-top, top), r.clamp(-top, top))
+        let sideways = if model.omni {
+            self.command.sideways().clamp(-top, top)
+        } else {
+            0.0
+        };
+        (l.clamp(-top, top), r.clamp(-top, top), sideways)
     }
 
     /// Advances the wheel controllers by `dt` and returns the impulses (SI units) that
@@ -75,11 +85,12 @@ impl Drive {
         mass: f64,
         inertia: f64,
     ) -> DriveImpulse {
-        let (tl, tr) = self.targets(model, now);
+        let (tl, tr, ts) = self.targets(model, now);
         self.wheels = (
             model.ramp_wheel(self.wheels.0, tl, dt),
             model.ramp_wheel(self.wheels.1, tr, dt),
         );
+        self.sideways = model.ramp_wheel(self.sideways, ts, dt);
         // The calibration error never lets a wheel beat the motors' top speed.
         let top = model.top_speed;
         let left = (self.wheels.0 * self.gains.0).clamp(-top, top) / 1000.0;
@@ -90,7 +101,11 @@ impl Drive {
         // The tyres push with at most traction * weight, shared between the two axes.
         let max_impulse = model.traction * mass * GRAVITY * dt;
         let mut jf = mass * (v_des - forward);
-        let mut jl = -mass * lateral;
+        let mut jl = if model.omni {
+            mass * (self.sideways / 1000.0 - lateral)
+        } else {
+            -mass * lateral
+        };
         let norm = (jf * jf + jl * jl).sqrt();
         if norm > max_impulse {
             jf *= max_impulse / norm;
@@ -151,5 +166,27 @@ mod tests {
             );
         }
         assert_eq!(drive.wheels, (0.0, 0.0));
+    }
+
+    #[test]
+    fn an_omni_robot_drives_sideways_and_a_differential_drive_does_not() {
+        let command = RobotCommand::Local {
+            forward: 0.0,
+            left: 1000.0,
+            omega: 0.0,
+        };
+        let dt = 1.0 / 240.0;
+        let mut omni = FieldProfile::SslB.profile().robot;
+        assert!(omni.omni);
+        let mut drive = Drive::new((1.0, 1.0));
+        drive.set_command(command, 0.0);
+        let push = drive.step(&omni, 0.0, dt, (0.0, 0.0, 0.0), 2.5, 0.01);
+        assert!(push.lateral > 0.0 && push.forward == 0.0, "{push:?}");
+        assert!((drive.sideways - omni.wheel_acceleration * dt).abs() < 1e-9);
+        omni.omni = false;
+        let mut drive = Drive::new((1.0, 1.0));
+        drive.set_command(command, 0.0);
+        let push = drive.step(&omni, 0.0, dt, (0.0, 0.0, 0.0), 2.5, 0.01);
+        assert_eq!((push.forward, push.lateral), (0.0, 0.0));
     }
 }

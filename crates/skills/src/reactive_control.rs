@@ -176,10 +176,33 @@ pub fn go_to_pose(
 }
 
 /// `command` brought within `model`'s limits: both wheels scaled down together (so the
-/// path's curvature is kept) until neither exceeds the top speed.
+/// path's curvature is kept) until neither exceeds the top speed. An omni robot keeps a
+/// [`RobotCommand::Local`], scaled as a whole until its speed in any direction plus its
+/// turn at the rim is within the top speed; a differential drive gets its wheels.
 pub fn within_limits(command: RobotCommand, model: &RobotModel) -> RobotCommand {
     if !command.is_finite() {
         return RobotCommand::STOP;
+    }
+    if let (
+        RobotCommand::Local {
+            forward,
+            left,
+            omega,
+        },
+        true,
+    ) = (command, model.omni)
+    {
+        let fastest = forward.hypot(left) + omega.abs() * model.wheel_base / 2.0;
+        let k = if fastest > model.top_speed {
+            model.top_speed / fastest
+        } else {
+            1.0
+        };
+        return RobotCommand::Local {
+            forward: forward * k,
+            left: left * k,
+            omega: omega * k,
+        };
     }
     let (left, right) = command.wheel_speeds(model.wheel_base);
     let fastest = left.abs().max(right.abs());
@@ -285,6 +308,31 @@ mod tests {
             ),
             RobotCommand::STOP
         );
+    }
+
+    #[test]
+    fn an_omni_robot_keeps_its_sideways_speed_within_the_top_speed_and_a_wheel_pair_drops_it() {
+        let ssl = field::FieldProfile::SslB.profile().robot;
+        let fast = RobotCommand::Local {
+            forward: 3000.0,
+            left: 4000.0,
+            omega: 2.0,
+        };
+        let (f, l, w) = within_limits(fast, &ssl).local_velocity(ssl.wheel_base);
+        // The direction and the turn's share are kept.
+        assert!((l / f - 4.0 / 3.0).abs() < 1e-9 && w > 0.0);
+        assert!((f.hypot(l) + w * ssl.wheel_base / 2.0 - ssl.top_speed).abs() < 1e-6);
+        let slow = RobotCommand::Local {
+            forward: 100.0,
+            left: -200.0,
+            omega: 0.5,
+        };
+        assert_eq!(within_limits(slow, &ssl), slow);
+        let paper = field::FieldProfile::Robocup97.profile().robot;
+        assert!(matches!(
+            within_limits(slow, &paper),
+            RobotCommand::Wheels { .. }
+        ));
     }
 
     #[test]

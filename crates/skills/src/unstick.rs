@@ -75,9 +75,15 @@ impl Motion {
     /// A robot at `pose` moving at `velocity` (mm/s) after `command` (its wheels
     /// `wheel_base` mm apart).
     pub fn new(command: RobotCommand, wheel_base: f64, velocity: Vec2, pose: &Pose) -> Motion {
-        let (left, right) = command.wheel_speeds(wheel_base);
+        let (l, r) = command.wheel_speeds(wheel_base);
+        let (forward, left) = ((l + r) / 2.0, command.sideways());
         Motion {
-            commanded_speed: (left + right) / 2.0,
+            // An omni robot's speed is asked for in any direction.
+            commanded_speed: if left == 0.0 {
+                forward
+            } else {
+                forward.hypot(left)
+            },
             speed: velocity.norm(),
             position: pose.position,
             heading: pose.heading,

@@ -1,7 +1,9 @@
 //! A team as an SSL client (`robosoccer play`): vision from an `SSL_WrapperPacket` stream,
 //! the referee from the game controller's stream, one brain per robot, and commands to a
-//! simulator as the simulation protocol's local velocity (forward, left = 0, angular: the
-//! differential drive still obeys its non-holonomic constraint) or as grSim packets.
+//! simulator as the simulation protocol's local velocity (forward, left, angular: `left` is
+//! 0 for a differential drive, which obeys its non-holonomic constraint, and the omni
+//! robots' sideways part otherwise) or as grSim packets. With `record` it writes the
+//! game as our match log ([`viewer::game_log`]).
 
 use field::{DetectionFrame, FieldProfile, RobotCommand, TeamColor};
 use serde::Serialize;
@@ -9,11 +11,13 @@ use sim::Latency;
 use ssl::prost::Message;
 use ssl::proto;
 use std::net::SocketAddr;
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use team::{team_by_name, Brain, Idea, TeamOptions};
 use tracking::dead_reckoning::{predicted_with_commands, SentCommand, SENT_MEMORY_S};
 use tracking::recorded::start_positions;
 use tracking::{PlayObserver, PlayStats, Restart, Situation, Tracker, TrackerConfig};
+use viewer::game_log::{GameLog, RecordedFrame};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SimulatorKind {
@@ -51,6 +55,8 @@ pub struct PlayConfig {
     /// own capture-to-send time) plus `command` plus half of `jitter` after the frame's
     /// capture. [`Latency::NONE`] decides on the frame as it was captured.
     pub latency: Latency,
+    /// Write the game as our match log here (`play --record`, `robosoccer view FILE`).
+    pub record: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Default, Serialize)]
@@ -66,17 +72,14 @@ pub struct PlayReport {
     pub field: String,
     /// True when no referee stream was heard (played as after FORCE_START).
     pub no_referee: bool,
+    /// Frames written to the match log (`record`).
+    pub recorded_frames: u64,
+    /// Why the match log stopped being written, if it did (the game played on).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub record_error: Option<String>,
     /// What our world model saw of our play.
     #[serde(flatten)]
     pub seen: PlayStats,
-}
-
-/// (v mm/s, omega rad/s) of a command.
-fn velocity(command: RobotCommand, wheel_base: f64) -> (f64, f64) {
-    match command {
-        RobotCommand::Velocity { v, omega } => (v, omega),
-        RobotCommand::Wheels { left, right } => ((left + right) / 2.0, (right - left) / wheel_base),
-    }
 }
 
 /// The distance the rules ask robots to keep from the ball at stoppages, mm (plus room).
@@ -178,6 +181,22 @@ pub fn play(
         no_referee: true,
         ..PlayReport::default()
     };
+    let simulator_name = match config.simulator {
+        SimulatorKind::SslSim => "SSL simulator",
+        SimulatorKind::Grsim => "grSim",
+    };
+    let mut log = match &config.record {
+        Some(path) => Some(
+            GameLog::create(path, config.team, built.name(), simulator_name)
+                .map_err(|e| std::io::Error::new(e.source.kind(), e.to_string()))?,
+        ),
+        None => None,
+    };
+    // The referee's last command, to log each new one once.
+    let mut last_command = None;
+    // The log starts once the field is known: from the geometry, or after a second
+    // without one (its scene is written with the first frame).
+    let mut geometry_seen = false;
     let mut buf = vec![0u8; 65_536];
     let (mut first_t, mut last_t) = (None, 0.0);
     let mut last_vision = Instant::now();
@@ -224,6 +243,10 @@ pub fn play(
                     TeamColor::Yellow => blue,
                 };
                 let c = r.command();
+                if let Some(log) = log.as_mut().filter(|_| last_command != Some(c)) {
+                    log.event(last_t, "referee", c.as_str_name().to_string());
+                }
+                last_command = Some(c);
                 // The game controller leaves the kick-off line-up to the teams.
                 restart = restart_of(c, config.team);
                 keep_away = c == Command::Stop
@@ -247,6 +270,7 @@ pub fn play(
         };
         if let Some(g) = &packet.geometry {
             if let Some(p) = ssl::convert::profile_of(g) {
+                geometry_seen = true;
                 if p != field {
                     field = p;
                     profile = field.profile();
@@ -301,6 +325,7 @@ pub fn play(
         model.restart = restart;
         observer.observe(&model, profile.robots_per_team);
         let mut commands = Vec::new();
+        let mut sent_now = Vec::new();
         for (n, brain) in brains.iter_mut().enumerate() {
             let decided = brain.decide(&model);
             let command = if halted {
@@ -314,30 +339,31 @@ pub fn play(
                 // Held or kept away: the brain judges its motion by what was sent.
                 brain.sent(command);
             }
-            let (v, omega) = velocity(command, profile.robot.wheel_base);
+            let (forward, left, omega) = command.local_velocity(profile.robot.wheel_base);
             let kick = if config.kick && !(halted || keep_away) {
                 brain.kick(&model).map(|mm_per_s| mm_per_s / 1000.0)
             } else {
                 None
             };
             report.kick_commands += u64::from(kick.is_some());
+            sent_now.push(command);
             if acts_at > t {
                 let id = field::RobotId::new(config.team, n as u8);
                 sent.push((id, SentCommand { acts_at, command }));
             }
-            commands.push((n as u32, v / 1000.0, omega, kick));
+            commands.push((n as u32, forward / 1000.0, left / 1000.0, omega, kick));
         }
         let bytes = match config.simulator {
             SimulatorKind::SslSim => proto::RobotControl {
                 robot_commands: commands
                     .iter()
-                    .map(|&(id, forward, angular, kick)| proto::RobotCommand {
+                    .map(|&(id, forward, left, angular, kick)| proto::RobotCommand {
                         id,
                         move_command: Some(proto::RobotMoveCommand {
                             command: Some(proto::robot_move_command::Command::LocalVelocity(
                                 proto::MoveLocalVelocity {
                                     forward: forward as f32,
-                                    left: 0.0,
+                                    left: left as f32,
                                     angular: angular as f32,
                                 },
                             )),
@@ -355,17 +381,19 @@ pub fn play(
                     isteamyellow: config.team == TeamColor::Yellow,
                     robot_commands: commands
                         .iter()
-                        .map(|&(id, forward, angular, kick)| proto::GrSimRobotCommand {
-                            id,
-                            kickspeedx: kick.unwrap_or(0.0) as f32,
-                            kickspeedz: 0.0,
-                            veltangent: forward as f32,
-                            velnormal: 0.0,
-                            velangular: angular as f32,
-                            spinner: false,
-                            wheelsspeed: false,
-                            ..Default::default()
-                        })
+                        .map(
+                            |&(id, forward, left, angular, kick)| proto::GrSimRobotCommand {
+                                id,
+                                kickspeedx: kick.unwrap_or(0.0) as f32,
+                                kickspeedz: 0.0,
+                                veltangent: forward as f32,
+                                velnormal: left as f32,
+                                velangular: angular as f32,
+                                spinner: false,
+                                wheelsspeed: false,
+                                ..Default::default()
+                            },
+                        )
                         .collect(),
                 }),
                 replacement: None,
@@ -374,6 +402,31 @@ pub fn play(
         };
         let _ = out.send_to(&bytes, config.commands);
         report.commands_sent += commands.len() as u64;
+        if let Some(log) = log.as_mut().filter(|_| geometry_seen || t > 1.0) {
+            let thoughts: Vec<_> = brains.iter().map(|b| b.thought()).collect();
+            // The referee's score, or without one the goals our world model saw.
+            let (ours, theirs) = if report.no_referee {
+                let seen = observer.stats().goals_seen;
+                (seen[0], seen[1])
+            } else {
+                (situation.our_goals, situation.their_goals)
+            };
+            let score = match config.team {
+                TeamColor::Blue => [ours, theirs],
+                TeamColor::Yellow => [theirs, ours],
+            };
+            log.frame(
+                &profile,
+                RecordedFrame {
+                    model: &model,
+                    frames: &frames,
+                    thoughts: &thoughts,
+                    sent: &sent_now,
+                    detections: &frame,
+                    score,
+                },
+            );
+        }
         if let Some(v) = &viewer {
             // Nothing to pause in someone else's simulator: controls are dropped.
             let _ = v.take_controls();
@@ -391,6 +444,13 @@ pub fn play(
     };
     report.field = field.name().to_string();
     report.seen = observer.stats().clone();
+    if let Some(log) = log {
+        report.recorded_frames = log.frames();
+        match log.finish() {
+            Ok(frames) => report.recorded_frames = frames,
+            Err(e) => report.record_error = Some(e.to_string()),
+        }
+    }
     Ok(report)
 }
 
@@ -448,7 +508,7 @@ mod tests {
         let model = tracking::WorldModel::from_truth(&state, &profile, TeamColor::Blue, 1.0);
         // Facing the ball 200 mm away: it backs off (negative forward speed).
         let command = keep_distance(&model, 0, &profile).expect("too near");
-        let (v, _) = velocity(command, profile.robot.wheel_base);
+        let (v, _, _) = command.local_velocity(profile.robot.wheel_base);
         assert!(v < 0.0, "{command:?}");
         assert!(keep_distance(&model, 1, &profile).is_none());
     }

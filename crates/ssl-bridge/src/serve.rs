@@ -68,24 +68,29 @@ pub struct ServeReport {
     pub faults: Option<faults::FaultCounts>,
 }
 
-/// The SSL command for a robot of ours: local velocity forward and angular; the sideways
-/// part is dropped (a differential drive cannot move sideways), global velocity is turned
-/// into the robot's frame, wheel velocities are refused.
+/// The SSL command for a robot of ours: local velocity (forward, left, angular; the
+/// simulator drops the sideways part for a differential drive), global velocity turned
+/// into the robot's frame; wheel velocities are refused.
 fn to_command(c: &proto::RobotCommand, heading: f64) -> Option<RobotCommand> {
     use proto::robot_move_command::Command;
     match c.move_command.as_ref()?.command.as_ref()? {
-        Command::LocalVelocity(v) => Some(RobotCommand::Velocity {
-            v: v.forward as f64 * 1000.0,
-            omega: v.angular as f64,
-        }),
+        Command::LocalVelocity(v) => Some(local(v.forward, v.left, v.angular)),
         Command::GlobalVelocity(v) => {
-            let forward = v.x as f64 * heading.cos() + v.y as f64 * heading.sin();
-            Some(RobotCommand::Velocity {
-                v: forward * 1000.0,
-                omega: v.angular as f64,
-            })
+            let (x, y) = (v.x as f64, v.y as f64);
+            let forward = x * heading.cos() + y * heading.sin();
+            let left = -x * heading.sin() + y * heading.cos();
+            Some(local(forward as f32, left as f32, v.angular))
         }
         Command::WheelVelocity(_) => None,
+    }
+}
+
+/// A local velocity in the protocols' units (m/s, rad/s) as our command.
+fn local(forward: f32, left: f32, angular: f32) -> RobotCommand {
+    RobotCommand::Local {
+        forward: forward as f64 * 1000.0,
+        left: left as f64 * 1000.0,
+        omega: angular as f64,
     }
 }
 
@@ -230,7 +235,8 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
             let response = proto::SimulatorResponse { errors };
             let _ = simulator_control.send_to(&response.encode_to_vec(), from);
         }
-        // grSim's own packets: commands (forward and angular velocity) and replacements.
+        // grSim's own packets: commands (forward, sideways and angular velocity) and
+        // replacements.
         while let Some((len, _)) = ssl::net::receive(&grsim, &mut buf, Duration::ZERO)? {
             let Ok(packet) = proto::GrSimPacket::decode(&buf[..len]) else {
                 report.bad_datagrams += 1;
@@ -244,10 +250,7 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
                 };
                 for c in &commands.robot_commands {
                     let id = RobotId::new(team, c.id.min(255) as u8);
-                    let command = RobotCommand::Velocity {
-                        v: c.veltangent as f64 * 1000.0,
-                        omega: c.velangular as f64,
-                    };
+                    let command = local(c.veltangent, c.velnormal, c.velangular);
                     if !radio(&mut injector, state.t, id) {
                         continue;
                     }

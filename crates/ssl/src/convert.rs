@@ -61,12 +61,20 @@ pub fn geometry(profile: &field::Profile) -> proto::SslGeometryData {
     }
 }
 
-/// The field profile whose size an SSL geometry gives, if any.
+/// The field profile whose size an SSL geometry gives, if any: the one whose length is
+/// nearest, within 2 % (simulators differ by centimetres: the ER-Force simulator's
+/// Division A field is 12040 mm long).
 pub fn profile_of(geometry: &proto::SslGeometryData) -> Option<field::FieldProfile> {
     let length = geometry.field.field_length as f64;
     field::FieldProfile::ALL
         .into_iter()
-        .find(|p| (p.profile().field.length - length).abs() < 1.0)
+        .map(|p| {
+            let ours = p.profile().field.length;
+            (p, (ours - length).abs() / ours)
+        })
+        .filter(|&(_, off)| off <= 0.02)
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(p, _)| p)
 }
 
 /// One frame of detections as an SSL detection frame of camera 0.
@@ -186,5 +194,23 @@ pub fn field_of(f: &proto::SslGeometryFieldSize) -> field::Field {
         line_width: f.line_thickness.unwrap_or(10) as f64,
         goal_area_depth: f.penalty_area_depth.unwrap_or(0) as f64,
         goal_area_width: f.penalty_area_width.unwrap_or(0) as f64,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_geometry_names_the_profile_of_nearly_its_length() {
+        for p in field::FieldProfile::ALL {
+            assert_eq!(profile_of(&geometry(&p.profile())), Some(p), "{p}");
+        }
+        let mut erforce = geometry(&field::FieldProfile::SslA.profile());
+        erforce.field.field_length = 12040;
+        erforce.field.field_width = 9020;
+        assert_eq!(profile_of(&erforce), Some(field::FieldProfile::SslA));
+        erforce.field.field_length = 10500;
+        assert_eq!(profile_of(&erforce), None);
     }
 }

@@ -1,11 +1,12 @@
 //! The chaser team: every robot drives at the ball and pushes it towards the opponent
-//! goal, with no goalkeeper and no obstacle avoidance. This is the "chaos" the paper's
+//! goal, with no goalkeeper and no obstacle avoidance; an omnidirectional (SSL) robot
+//! drives straight at its point facing the goal, as SSL simulators' example chasers do. This is the "chaos" the paper's
 //! section 4.2 says would result without a team structure, and the baseline the
 //! CMUnited-97 team is measured against.
 
 use crate::{Brain, Team};
 use field::{Profile, RobotCommand, Vec2};
-use skills::{go_to_point, within_limits, ControlGains};
+use skills::{go_to_point, omni_go_to, within_limits, ControlGains};
 use tracking::WorldModel;
 
 pub struct Chaser;
@@ -52,7 +53,13 @@ impl Brain for ChaserBrain {
             self.reach,
         );
         // The target comes from a finite world model; if not, stand still.
-        go_to_point(&pose, target, &self.gains)
+        let command = if self.model.omni {
+            let to_goal = world.opponent_goal() - ball.position;
+            omni_go_to(&pose, target, to_goal.y.atan2(to_goal.x), &self.gains)
+        } else {
+            go_to_point(&pose, target, &self.gains)
+        };
+        command
             .map(|c| within_limits(c, &self.model))
             .unwrap_or(RobotCommand::STOP)
     }

@@ -32,8 +32,8 @@ use field::{
     normalize_angle, BallSpec, Field, Pose, Profile, RobotCommand, RobotFrame, RobotModel, Vec2,
 };
 use skills::{
-    go_to_point, go_to_pose, handle_ball, intermediate_target, knock_speed, within_limits,
-    BallAction, Bodies, ControlGains, Obstacle, Unsticker,
+    go_to_point, go_to_pose, handle_ball, intermediate_target, knock_speed, omni_go_to,
+    within_limits, BallAction, Bodies, ControlGains, Obstacle, Unsticker,
 };
 use tracking::{BallEstimate, Restart, RobotEstimate, WorldModel};
 
@@ -44,9 +44,22 @@ const THROUGH_BALL: f64 = 200.0;
 /// How long a spin kick lasts, s (about a half turn of a VSS robot).
 const SPIN_TIME: f64 = 0.15;
 
-/// `command` slowed so that neither wheel turns faster than `speed` (mm/s).
+/// `command` slowed so that neither wheel turns faster than `speed` (mm/s); an omni
+/// robot's command so that it moves no faster than that.
 fn at_most(command: RobotCommand, speed: f64) -> RobotCommand {
     match command {
+        RobotCommand::Local {
+            forward,
+            left,
+            omega,
+        } => {
+            let k = (speed / forward.hypot(left).max(1.0)).min(1.0);
+            RobotCommand::Local {
+                forward: forward * k,
+                left: left * k,
+                omega,
+            }
+        }
         RobotCommand::Wheels { left, right } => {
             let k = (speed / left.abs().max(right.abs()).max(1.0)).min(1.0);
             RobotCommand::Wheels {
@@ -174,6 +187,9 @@ struct CmunitedBrain {
     /// The last frame's reasoning (seen attacking +x), and the side really attacked.
     thought: Thought,
     attack_sign: f64,
+    /// Where an omni robot faces while it drives this frame (rad): the ball, or for the
+    /// active robot the way it will kick ([`Tactics::omni_drive`]).
+    facing: Option<f64>,
 }
 
 /// A world model seen from the side that attacks +x (positions turned by half a turn for
@@ -272,6 +288,7 @@ impl CmunitedBrain {
             ball_spec: profile.ball,
             thought: Thought::default(),
             attack_sign: 1.0,
+            facing: None,
         }
     }
 
@@ -624,7 +641,15 @@ impl CmunitedBrain {
         };
         self.thought.target = Some(target);
         self.thought.intermediate = ((aim - target).norm() >= 1.0).then_some(aim);
+        let omni = self.model.omni && self.tactics().omni_drive;
         let command = match heading {
+            // An omni robot turns to its heading (or faces the ball) all the way.
+            _ if omni => omni_go_to(
+                pose,
+                aim,
+                heading.or(self.facing).unwrap_or(pose.heading),
+                &self.gains,
+            ),
             Some(h) if (aim - target).norm() < 1.0 => go_to_pose(pose, aim, h, 0.1, &self.gains),
             _ => go_to_point(pose, aim, &self.gains),
         }
@@ -674,15 +699,11 @@ impl CmunitedBrain {
             );
         }
         let target = goalkeeper_target(&seen, &self.field, -1.0, &self.agreement.goalkeeper);
-        // Parallel to the goal line: the long frame across the goal.
-        self.drive(
-            me,
-            pose,
-            target,
-            Some(std::f64::consts::FRAC_PI_2),
-            &[],
-            false,
-        )
+        // Parallel to the goal line: the long frame across the goal; an omni keeper
+        // moves along its line facing the ball, its kicker ready.
+        let across = (!(self.model.omni && self.tactics().omni_drive))
+            .then_some(std::f64::consts::FRAC_PI_2);
+        self.drive(me, pose, target, across, &[], false)
     }
 
     fn active(
@@ -751,6 +772,11 @@ impl CmunitedBrain {
             return self.drive(me, pose, through, None, &[], false);
         }
         let seen = self.ball_for_skills(ball);
+        // An omni robot faces the way it will kick the ball while it goes round it.
+        let to_target = target - ball.position;
+        if self.tactics().omni_face_aim && to_target.norm() > 1.0 {
+            self.facing = Some(to_target.y.atan2(to_target.x));
+        }
         let action = handle_ball(
             pose,
             &seen,
@@ -974,6 +1000,10 @@ impl Brain for CmunitedBrain {
             position: me.position,
             heading,
         };
+        self.facing = world.ball.map(|b| {
+            let to_ball = b.position - pose.position;
+            to_ball.y.atan2(to_ball.x)
+        });
         let obstacles: Vec<Obstacle> = world
             .others(me.id)
             .map(|r| Obstacle {
@@ -1413,6 +1443,36 @@ mod tests {
         };
         model.opponents[0].position = behind.position + Vec2::new(-150.0, 0.0);
         assert_eq!(brain.contest(&model, &pose, &behind), None);
+    }
+
+    #[test]
+    fn omni_robots_turn_to_the_ball_while_they_drive_and_without_omni_drive_they_steer() {
+        let profile = FieldProfile::SslB.profile();
+        // Robot 2 faces +y; the ball lies 600 mm along +x from it: to its right.
+        let mut model = world(
+            LINEUP[2] + Vec2::new(600.0, 0.0),
+            &LINEUP,
+            tracking::Situation::default(),
+        );
+        model.field = profile.field;
+        model.ours[2].heading = Some(std::f64::consts::FRAC_PI_2);
+        let decide = |agreement: LockerRoom| {
+            let mut brain = CmunitedBrain::new(2, agreement, Ablations::NONE, &profile);
+            brain.decide(&model)
+        };
+        let command = decide(LockerRoom::cmunited97());
+        let RobotCommand::Local { omega, .. } = command else {
+            panic!("an omni robot drives in its own frame: {command:?}");
+        };
+        // Both the ball and the way upfield lie clockwise of its heading.
+        assert!(omega < 0.0, "{command:?}");
+        let mut steering = LockerRoom::cmunited97();
+        steering.tactics.omni_drive = false;
+        let command = decide(steering);
+        assert!(
+            matches!(command, RobotCommand::Wheels { .. }),
+            "{command:?}"
+        );
     }
 
     #[test]

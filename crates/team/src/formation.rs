@@ -152,6 +152,14 @@ pub struct Tactics {
     /// confidence falls by 0.8 a frame unseen: 0.1 is 11 frames). Lost in a blackout, a
     /// robot driving on a stale pose goes anywhere and is harder to find again.
     pub stop_below_confidence: f64,
+    /// A robot that drives in any direction (the SSL robot's omni wheels; the profile's
+    /// `omni`) drives straight at its targets while it turns to face the ball, or the
+    /// way it will kick (false: it drives as the paper's differential drives do).
+    pub omni_drive: bool,
+    /// With `omni_drive`, the robots going for the ball face the way they will kick it
+    /// (from the ball to the aim) all the way in; false: they face the ball, which is
+    /// the aim's direction once they are behind it.
+    pub omni_face_aim: bool,
 }
 
 impl Default for Tactics {
@@ -185,6 +193,8 @@ impl Default for Tactics {
             spin_after: 0.0,
             support_screen: 0.0,
             stop_below_confidence: 0.1,
+            omni_drive: true,
+            omni_face_aim: true,
         }
     }
 }

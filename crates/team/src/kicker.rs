@@ -7,7 +7,8 @@
 //! A differential-drive robot in a crowd seldom faces its chosen aim to a degree or two,
 //! so it also takes the chances the kicker gives: a robot facing the opponents' goal
 //! mouth shoots, and one with the ball in its own half facing upfield clears it, past
-//! the robots massed at the ball and towards its own forwards.
+//! the robots massed at the ball and towards its own forwards. The robots that go for the
+//! ball beside the active one (supporters, defenders joining it) take the same chances.
 
 use crate::Thought;
 use field::Vec2;
@@ -49,6 +50,19 @@ pub struct KickerConfig {
     /// ... and how far to each side of it: an opponent's centre nearer than this is in the
     /// way, mm (an SSL robot's radius and the ball's, and a margin).
     pub advance_corridor: f64,
+    /// The robots that go for the ball beside the active one (its supporters, and the
+    /// defenders that join it near the own goal) take the same chances: shots at the
+    /// goal mouth, clearances and advances (never a pass: the chosen kick is the active
+    /// robot's). In a crowd the ball is as often at a supporter's kicker as at the
+    /// active robot's.
+    pub supporters_kick: bool,
+    /// In a crowd (an opponent's centre within `crowd_radius` of the ball), anywhere on
+    /// the field: the heading within this angle of straight upfield, knock the ball on at
+    /// `clear_speed` out of the crowd, rad (0: never). Six omnidirectional chasers close
+    /// on the ball from every side: no path is ever free for an advance.
+    pub crowd_within: f64,
+    /// How near the ball an opponent makes a crowd, mm.
+    pub crowd_radius: f64,
 }
 
 impl Default for KickerConfig {
@@ -65,6 +79,9 @@ impl Default for KickerConfig {
             advance_within: 0.0,
             advance_clear: 600.0,
             advance_corridor: 150.0,
+            supporters_kick: true,
+            crowd_within: 0.0,
+            crowd_radius: 400.0,
         }
     }
 }
@@ -77,8 +94,11 @@ pub fn kick_speed(
     config: &KickerConfig,
 ) -> Option<f64> {
     let thought = thought?;
-    // The active robot, and a goalkeeper going out to clear (it has no chosen aim).
-    if !matches!(thought.mode.as_deref(), Some("active" | "clearing")) {
+    // The active robot, and a goalkeeper going out to clear (it has no chosen aim), and
+    // with `supporters_kick` the robots going for the ball beside them.
+    let mode = thought.mode.as_deref();
+    let joins = config.supporters_kick && matches!(mode, Some("supporting" | "defending"));
+    if !(joins || matches!(mode, Some("active" | "clearing"))) {
         return None;
     }
     let me = model.robot(number)?;
@@ -98,7 +118,8 @@ pub fn kick_speed(
         // along its line in a crowd seldom faces upfield.
         return (!towards_own_goal(model, ball.position, heading)).then_some(config.clear_speed);
     }
-    let chosen = thought.kick.as_ref().map(|k| k.chosen);
+    // The chosen kick is the active robot's alone.
+    let chosen = thought.kick.as_ref().filter(|_| !joins).map(|k| k.chosen);
     if let Some(chosen) = chosen.filter(|c| (c.aim - ball.position).norm() >= 1.0) {
         let to_aim = chosen.aim - ball.position;
         let off = angle_between(to_aim.y.atan2(to_aim.x), heading);
@@ -118,6 +139,15 @@ pub fn kick_speed(
         if own_half && angle_between(upfield, heading).abs() <= within {
             return Some(config.clear_speed);
         }
+    }
+    let crowded = || {
+        model
+            .opponents
+            .iter()
+            .any(|o| (o.position - ball.position).norm() < config.crowd_radius)
+    };
+    if angle_between(upfield, heading).abs() < config.crowd_within && crowded() {
+        return Some(config.clear_speed);
     }
     let to_goal = model.opponent_goal() - ball.position;
     let advance = angle_between(to_goal.y.atan2(to_goal.x), heading).abs() < config.advance_within
@@ -252,6 +282,49 @@ mod tests {
             None
         );
         assert_eq!(kick_speed(&model(0.0, front), 2, None, &config), None);
+    }
+
+    #[test]
+    fn a_supporter_takes_a_shot_or_a_clearance_but_never_the_active_robots_pass() {
+        let config = KickerConfig::default();
+        let supporting = Thought {
+            mode: Some("supporting".into()),
+            ..Thought::default()
+        };
+        // Facing the goal mouth with the ball at its front: it shoots.
+        let front = Vec2::new(1100.0, 0.0);
+        assert_eq!(
+            kick_speed(&model(0.0, front), 2, Some(&supporting), &config),
+            Some(config.shot_speed)
+        );
+        // In its own half facing upfield, a defender that joined clears.
+        let me = Vec2::new(-3000.0, 2000.0);
+        let defending = Thought {
+            mode: Some("defending".into()),
+            ..supporting.clone()
+        };
+        let world = model_at(me, 0.5, me + Vec2::new(88.0, 48.0));
+        assert_eq!(
+            kick_speed(&world, 2, Some(&defending), &config),
+            Some(config.clear_speed)
+        );
+        // A pass chosen by the active robot is not the supporter's to play.
+        let mut pass = thought("supporting", Some(4));
+        if let Some(kick) = pass.kick.as_mut() {
+            kick.chosen.aim = Vec2::new(3000.0, 2000.0);
+        }
+        let at_front = Vec2::new(1000.0 + 70.0, 70.0);
+        let diagonal = kick_speed(&model(FRAC_PI_4, at_front), 2, Some(&pass), &config);
+        assert_ne!(diagonal, Some(config.pass_speed));
+        // Off: only the active robot kicks.
+        let only_active = KickerConfig {
+            supporters_kick: false,
+            ..config
+        };
+        assert_eq!(
+            kick_speed(&model(0.0, front), 2, Some(&supporting), &only_active),
+            None
+        );
     }
 
     #[test]

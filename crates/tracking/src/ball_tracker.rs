@@ -163,13 +163,19 @@ impl BallTracker {
             }
             return;
         };
-        // Propagate to the frame's time, one model step per frame period.
+        // Propagate to the frame's time, one model step per frame period. Frames that
+        // come faster than the profile's (grSim's 60 Hz, the ER-Force simulator's 66.7 Hz
+        // against 30 Hz) wait for a whole step: a frame too soon for one leaves the time
+        // not yet propagated to the next, or the filter would never move between its
+        // updates.
         let steps = ((t - self.t) / self.dt).round().max(0.0) as u32;
         for _ in 0..steps {
             filter.propagate();
             bounce_off_walls(filter, &self.field, self.ball_radius, self.wall_restitution);
         }
-        self.t = t;
+        if steps > 0 {
+            self.t = t;
+        }
         let nearest = sightings
             .iter()
             .map(|&p| (p, filter.innovation_distance2(p)))
@@ -264,5 +270,42 @@ fn bounce_off_walls(filter: &mut BallFilter, field: &Field, radius: f64, restitu
     // The end walls, but not the goal mouths.
     if p.x.abs() > hx && p.y.abs() > field.goal_width / 2.0 {
         filter.reflect(0, hx * p.x.signum(), restitution, sigma(v.x));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ball rolling at 1 m/s along x seen without noise at `rate` frames a second by a
+    /// tracker of the SSL profile (30 Hz): the estimate after 2 s, and the true position.
+    fn rolled_at(rate: f64) -> (Vec2, Vec2, Vec2) {
+        let profile = field::FieldProfile::SslB.profile();
+        let mut tracker = BallTracker::new(BallTrackerConfig::default(), &profile);
+        let at = |t: f64| Vec2::new(-2000.0 + 1000.0 * t, 300.0);
+        let frames = (2.0 * rate) as usize;
+        for k in 0..=frames {
+            let t = k as f64 / rate;
+            tracker.update(t, &[at(t)]);
+        }
+        let filter = tracker.filter().map(|f| (f.position(), f.velocity()));
+        let (position, velocity) = filter.unwrap_or((Vec2::zeros(), Vec2::zeros()));
+        (position, velocity, at(frames as f64 / rate))
+    }
+
+    #[test]
+    fn a_rolling_ball_is_followed_at_frame_rates_above_the_profiles() {
+        for rate in [30.0, 60.0, 66.7] {
+            let (position, velocity, truth) = rolled_at(rate);
+            // About a model step (33 ms, 33 mm at 1 m/s) at most from the ball, and moving.
+            assert!(
+                (position - truth).norm() < 40.0,
+                "{rate} Hz: {position:?} {truth:?}"
+            );
+            assert!(
+                (velocity.x - 1000.0).abs() < 150.0,
+                "{rate} Hz: {velocity:?}"
+            );
+        }
     }
 }

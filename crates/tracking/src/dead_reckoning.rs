@@ -79,7 +79,8 @@ const STEP: f64 = 1.0 / 240.0;
 /// `motion` at time `from` carried on to `to` by the robot's own drive: each wheel moves
 /// towards the speed of the command acting (the newest of `sent` that has reached the
 /// wheels; before any, the wheels hold their speeds) at no more than the model's wheel
-/// acceleration, and the body follows its wheels. `sent` is oldest first.
+/// acceleration, and the body follows its wheels (an omni robot's sideways speed too).
+/// `sent` is oldest first.
 pub fn carry_on(
     motion: Motion,
     from: f64,
@@ -93,6 +94,14 @@ pub fn carry_on(
     let forward = motion
         .velocity
         .dot(&Vec2::new(heading.cos(), heading.sin()));
+    // An omni robot also carries a sideways speed (to its left), with the same bound.
+    let mut sideways = if model.omni {
+        motion
+            .velocity
+            .dot(&Vec2::new(-heading.sin(), heading.cos()))
+    } else {
+        0.0
+    };
     let mut wheels = (
         forward - motion.angular_velocity * half_base,
         forward + motion.angular_velocity * half_base,
@@ -108,18 +117,28 @@ pub fn carry_on(
             let (l, r) = s.command.wheel_speeds(model.wheel_base);
             let toward = |w: f64, target: f64| model.ramp_wheel(w, target.clamp(-top, top), dt);
             wheels = (toward(wheels.0, l), toward(wheels.1, r));
+            if model.omni {
+                sideways = toward(sideways, s.command.sideways());
+            }
         }
         let v = (wheels.0 + wheels.1) / 2.0;
         let omega = (wheels.1 - wheels.0) / model.wheel_base;
         let mid = heading + omega * dt / 2.0;
         position += Vec2::new(mid.cos(), mid.sin()) * (v * dt);
+        if sideways != 0.0 {
+            position += Vec2::new(-mid.sin(), mid.cos()) * (sideways * dt);
+        }
         heading += omega * dt;
     }
     let v = (wheels.0 + wheels.1) / 2.0;
     let heading = normalize_angle(heading);
+    let mut velocity = Vec2::new(heading.cos(), heading.sin()) * v;
+    if sideways != 0.0 {
+        velocity += Vec2::new(-heading.sin(), heading.cos()) * sideways;
+    }
     Motion {
         pose: Pose::new(position.x, position.y, heading),
-        velocity: Vec2::new(heading.cos(), heading.sin()) * v,
+        velocity,
         angular_velocity: (wheels.1 - wheels.0) / model.wheel_base,
     }
 }
@@ -209,6 +228,27 @@ mod tests {
         // Commands to another robot do not move this one.
         let other = RobotId::new(TeamColor::Blue, 2);
         assert_eq!(x_at(&[(other, go)]), x_at(&[]));
+    }
+
+    #[test]
+    fn an_omni_robot_is_carried_sideways_and_a_differential_drive_is_not() {
+        let mut model = FieldProfile::SslB.profile().robot;
+        let sent = [SentCommand {
+            acts_at: 0.0,
+            command: RobotCommand::Local {
+                forward: 0.0,
+                left: 1000.0,
+                omega: 0.0,
+            },
+        }];
+        let m = carry_on(still(), 0.0, 0.5, &sent, &model);
+        // Heading 0: to its left is +y, reached at no more than the acceleration.
+        let bound = model.wheel_acceleration * 0.5;
+        assert!(m.velocity.y > 0.0 && m.velocity.y <= bound.min(1000.0) + 1e-6);
+        assert!(m.pose.position.y > 0.0 && m.pose.position.x.abs() < 1e-9);
+        model.omni = false;
+        let m = carry_on(still(), 0.0, 0.5, &sent, &model);
+        assert!(m.pose.position.norm() < 1e-9);
     }
 
     #[test]

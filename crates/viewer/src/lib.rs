@@ -14,10 +14,13 @@
 //! - [`camera`]: the camera frame turned into a top view under the field drawing.
 //! - [`live`]: a match of the engine (or a team's world model) as scenes and frames; the
 //!   joystick; our match log written as it plays.
+//! - [`game_log`]: a game a team played in someone else's simulator, written as our
+//!   match log (`play --record`).
 //! - [`recording`]: our match logs and SSL log files read back and replayed.
 //! - `assets/`: the page (plain HTML, CSS and JavaScript, compiled into the binary).
 
 pub mod camera;
+pub mod game_log;
 pub mod live;
 pub mod message;
 pub mod recording;

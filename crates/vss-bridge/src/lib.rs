@@ -2,12 +2,11 @@
 //! the CMUnited-97 team as a FIRASim client under VSSReferee, and our simulator as a
 //! drop-in FIRASim for any VSS software.
 //!
-//! - [`play`]: `robosoccer play --simulator firasim`.
+//! - [`play`]: `robosoccer play --simulator firasim` (`--record FILE`: the game as our
+//!   match log, [`viewer::game_log`]).
 //! - [`placement`]: where our robots stand at VSSReferee's restarts.
-//! - [`record`]: `play --record FILE`, the game as our match log (`robosoccer view`).
 //! - [`serve`]: `robosoccer sim --serve --protocol firasim`.
 
 pub mod placement;
 pub mod play;
-pub mod record;
 pub mod serve;

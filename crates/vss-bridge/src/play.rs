@@ -3,10 +3,9 @@
 //! field from its `Field`, one brain per robot (the paper's team), and each command as the
 //! two wheel speeds FIRASim takes (rad/s). Under VSSReferee it stops at STOP and HALT,
 //! plays at GAME_ON, and answers each restart with a placement of its robots. With
-//! `record` it writes the game as our match log ([`crate::record`]).
+//! `record` it writes the game as our match log ([`viewer::game_log`]).
 
 use crate::placement::{kickoff_from_spots, placement, placement_message, Restart};
-use crate::record::{GameLog, RecordedFrame};
 use field::{DetectionFrame, FieldProfile, Pose, RobotCommand, RobotId, TeamColor};
 use serde::Serialize;
 use sim::Latency;
@@ -16,6 +15,7 @@ use std::time::{Duration, Instant};
 use team::{team_by_name, Brain, Idea, TeamOptions};
 use tracking::dead_reckoning::{predicted_with_commands, SentCommand, SENT_MEMORY_S};
 use tracking::{Situation, Tracker, TrackerConfig};
+use viewer::game_log::{GameLog, RecordedFrame};
 use vss::prost::Message;
 
 /// The half a team defends.
@@ -238,6 +238,23 @@ fn wheel_command(
     }
 }
 
+/// A VSSReferee command as the match log shows it: the foul, and for a restart the team
+/// and the quadrant.
+fn referee_text(command: &vss::VssRefCommand) -> String {
+    let mut text = command.foul().as_str_name().to_string();
+    if matches!(
+        command.foul(),
+        vss::Foul::Kickoff | vss::Foul::PenaltyKick | vss::Foul::GoalKick | vss::Foul::FreeBall
+    ) {
+        text.push_str(&format!(
+            " {} {}",
+            command.teamcolor().as_str_name(),
+            command.foul_quadrant().as_str_name()
+        ));
+    }
+    text
+}
+
 /// Plays until the environment stops (or `duration` is reached).
 pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
     let environment = vss::net::receiver(config.environment, config.interface)?;
@@ -274,7 +291,7 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
     let mut squad = new_squad(field);
     let mut log = match &config.record {
         Some(path) => Some(
-            GameLog::create(path, config.team, built.name())
+            GameLog::create(path, config.team, built.name(), "FIRASim")
                 .map_err(|e| std::io::Error::new(e.source.kind(), e.to_string()))?,
         ),
         None => None,
@@ -312,7 +329,7 @@ pub fn play(config: &PlayConfig) -> std::io::Result<PlayReport> {
                 };
                 report.referee_commands += 1;
                 if let Some(log) = &mut log {
-                    log.referee(log_t, &command);
+                    log.event(log_t, "referee", referee_text(&command));
                 }
                 state = if command.foul() == vss::Foul::GameOn {
                     RefState::Play

@@ -83,9 +83,9 @@ pub struct PlayArgs {
     /// of `jitter` after the capture. 0 decides on each frame as it was captured.
     #[arg(long, value_name = "SPEC", default_value = "0", value_parser = parse_latency)]
     latency: sim::Latency,
-    /// Write the game as our match log (FIRASim only): the scene, then every frame with
-    /// the team's world model, each robot's position, mode and target, the wheel speeds
-    /// sent, what FIRASim reported and the referee's commands, one JSON object a line
+    /// Write the game as our match log: the scene, then every frame with the team's world
+    /// model, each robot's position, mode and target, the wheel speeds sent, what the
+    /// simulator's vision reported and the referee's commands, one JSON object a line
     /// (`robosoccer view FILE`).
     #[arg(long, value_name = "FILE")]
     record: Option<std::path::PathBuf>,
@@ -112,11 +112,8 @@ pub fn run(args: PlayArgs) -> ExitCode {
         SimulatorArg::Grsim => SimulatorKind::Grsim,
         SimulatorArg::Firasim => return run_firasim(args, field, options, team),
     };
-    if args.vss_referee.is_some() || args.defend.is_some() || args.record.is_some() {
-        return fail(
-            "--vss-referee, --defend and --record are for --simulator firasim",
-            2,
-        );
+    if args.vss_referee.is_some() || args.defend.is_some() {
+        return fail("--vss-referee and --defend are for --simulator firasim", 2);
     }
     let default_port = match (simulator, team) {
         (SimulatorKind::Grsim, _) => 20011,
@@ -145,9 +142,13 @@ pub fn run(args: PlayArgs) -> ExitCode {
         view: args.view,
         kick: !args.no_kick,
         latency: args.latency,
+        record: args.record,
     };
     match ssl_bridge::play::play(&config, |addr| announce(addr, "")) {
         Ok(report) => {
+            if let Some(e) = &report.record_error {
+                eprintln!("error: {e} (the game played on)");
+            }
             if args.json {
                 println!("{}", serde_json::to_string(&report).unwrap_or_default());
             } else {
@@ -165,9 +166,27 @@ pub fn run(args: PlayArgs) -> ExitCode {
                     seen.goals_seen[1]
                 );
             }
-            ExitCode::SUCCESS
+            recorded(
+                config.record.as_deref(),
+                report.recorded_frames,
+                report.record_error.is_some(),
+                args.json,
+            )
         }
         Err(e) => fail(e, 2),
+    }
+}
+
+/// Says where the match log went (`--record`, not with `--json`); a log that failed to
+/// be written fails the run (the game itself played on).
+fn recorded(path: Option<&std::path::Path>, frames: u64, failed: bool, json: bool) -> ExitCode {
+    if let (Some(path), false) = (path, json) {
+        println!("{frames} frames recorded in {}", path.display());
+    }
+    if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
     }
 }
 
@@ -225,19 +244,13 @@ fn run_firasim(
                     "{} environments, {} referee commands, {} placements, {} wheel commands sent, field {}, goals {} - {}",
                     report.environments, report.referee_commands, report.placements_sent, report.commands_sent, report.field, report.goals[0], report.goals[1]
                 );
-                if let Some(path) = &config.record {
-                    println!(
-                        "{} frames recorded in {}",
-                        report.recorded_frames,
-                        path.display()
-                    );
-                }
             }
-            if report.record_error.is_some() {
-                ExitCode::from(1)
-            } else {
-                ExitCode::SUCCESS
-            }
+            recorded(
+                config.record.as_deref(),
+                report.recorded_frames,
+                report.record_error.is_some(),
+                args.json,
+            )
         }
         Err(e) => fail(e, 2),
     }

@@ -1,6 +1,6 @@
-//! `play --record FILE`: a game played in FIRASim (or `sim --serve --protocol firasim`)
-//! written as our match log, the format of `match --record` that `robosoccer view FILE`
-//! replays. The scene, then a frame a line: the team's world model as it decided on it
+//! `play --record FILE`: a game played in someone else's simulator (FIRASim, grSim, the
+//! ER-Force simulator, or ours serving their protocols) written as our match log, the
+//! format of `match --record` that `robosoccer view FILE` replays. The scene, then a frame a line: the team's world model as it decided on it
 //! (its robots, the opponents and the ball as its tracker sees them, the ball's predicted
 //! path), each of our robots' thought (position, mode, target) and the wheel speeds sent to
 //! it, the robots and the ball as the simulator reported them (the frame's detections, so
@@ -11,18 +11,20 @@
 //! mid-game leaves a log that reads to its last whole frame (the reader skips a torn last
 //! line).
 
+use crate::live::Recorder;
+use crate::EventView;
 use field::{DetectionFrame, Profile, RobotCommand, RobotFrame, TeamColor};
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use viewer::live::Recorder;
-use viewer::EventView;
 
 /// A game being written to our match log.
 pub struct GameLog {
     path: PathBuf,
     team: TeamColor,
     team_name: String,
+    /// The simulator played in, as the log's title names it.
+    simulator: String,
     /// The file until the first frame, when the scene (with the field then known) goes in.
     file: Option<BufWriter<File>>,
     recorder: Option<Recorder<BufWriter<File>>>,
@@ -66,8 +68,14 @@ pub struct RecordedFrame<'a> {
 }
 
 impl GameLog {
-    /// Opens `path` for writing (before the game, so a bad path costs no game).
-    pub fn create(path: &Path, team: TeamColor, team_name: &str) -> Result<GameLog, RecordError> {
+    /// Opens `path` for writing (before the game, so a bad path costs no game); the game
+    /// is `team_name`'s as `team`, in `simulator` (a name for the title: "grSim").
+    pub fn create(
+        path: &Path,
+        team: TeamColor,
+        team_name: &str,
+        simulator: &str,
+    ) -> Result<GameLog, RecordError> {
         let file = File::create(path).map_err(|source| RecordError {
             path: path.to_path_buf(),
             source,
@@ -76,6 +84,7 @@ impl GameLog {
             path: path.to_path_buf(),
             team,
             team_name: team_name.to_string(),
+            simulator: simulator.to_string(),
             file: Some(BufWriter::new(file)),
             recorder: None,
             pending: Vec::new(),
@@ -94,22 +103,6 @@ impl GameLog {
         });
     }
 
-    /// A referee command heard at match time `t`.
-    pub fn referee(&mut self, t: f64, command: &vss::VssRefCommand) {
-        let mut text = command.foul().as_str_name().to_string();
-        if matches!(
-            command.foul(),
-            vss::Foul::Kickoff | vss::Foul::PenaltyKick | vss::Foul::GoalKick | vss::Foul::FreeBall
-        ) {
-            text.push_str(&format!(
-                " {} {}",
-                command.teamcolor().as_str_name(),
-                command.foul_quadrant().as_str_name()
-            ));
-        }
-        self.event(t, "referee", text);
-    }
-
     /// Writes one frame (and the scene before the first).
     pub fn frame(&mut self, profile: &Profile, frame: RecordedFrame<'_>) {
         if self.failed.is_some() {
@@ -122,7 +115,7 @@ impl GameLog {
             }
         }
         self.goals = frame.score;
-        let mut view = viewer::live::frame_of_model(frame.model, frame.frames, frame.thoughts);
+        let mut view = crate::live::frame_of_model(frame.model, frame.frames, frame.thoughts);
         view.t = frame.detections.t;
         view.score = frame.score;
         for robot in view.robots.iter_mut().filter(|r| r.team == self.team) {
@@ -132,7 +125,7 @@ impl GameLog {
             }
         }
         view.events = std::mem::take(&mut self.pending);
-        view.detections = Some(viewer::live::detections_of(frame.detections));
+        view.detections = Some(crate::live::detections_of(frame.detections));
         let result = self.write(profile, &view);
         match result {
             Ok(()) => self.frames += 1,
@@ -140,11 +133,11 @@ impl GameLog {
         }
     }
 
-    fn write(&mut self, profile: &Profile, view: &viewer::Frame) -> std::io::Result<()> {
+    fn write(&mut self, profile: &Profile, view: &crate::Frame) -> std::io::Result<()> {
         if let Some(file) = self.file.take() {
-            let mut scene = viewer::live::scene_of_team(profile, self.team, &self.team_name);
-            scene.title = format!("{} as {} (FIRASim)", self.team_name, self.team);
-            scene.source = "firasim".into();
+            let mut scene = crate::live::scene_of_team(profile, self.team, &self.team_name);
+            scene.title = format!("{} as {} ({})", self.team_name, self.team, self.simulator);
+            scene.source = self.simulator.to_lowercase();
             self.recorder = Some(Recorder::new(file, &scene)?.keeping_detections());
         }
         match &mut self.recorder {
