@@ -346,7 +346,9 @@ pub fn play(
                 None
             };
             report.kick_commands += u64::from(kick.is_some());
-            sent_now.push(command);
+            if log.is_some() {
+                sent_now.push(command);
+            }
             if acts_at > t {
                 let id = field::RobotId::new(config.team, n as u8);
                 sent.push((id, SentCommand { acts_at, command }));

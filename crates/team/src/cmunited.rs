@@ -296,6 +296,11 @@ impl CmunitedBrain {
         &self.agreement.tactics
     }
 
+    /// True when this robot drives as an omnidirectional one ([`Tactics::omni_drive`]).
+    fn omni_drives(&self) -> bool {
+        self.model.omni && self.tactics().omni_drive
+    }
+
     fn home(&self, number: usize) -> Option<Vec2> {
         let Some(name) = self.roles.positions.get(number) else {
             // Robots beyond the agreement's formations (a team size it has none for)
@@ -641,10 +646,9 @@ impl CmunitedBrain {
         };
         self.thought.target = Some(target);
         self.thought.intermediate = ((aim - target).norm() >= 1.0).then_some(aim);
-        let omni = self.model.omni && self.tactics().omni_drive;
         let command = match heading {
             // An omni robot turns to its heading (or faces the ball) all the way.
-            _ if omni => omni_go_to(
+            _ if self.omni_drives() => omni_go_to(
                 pose,
                 aim,
                 heading.or(self.facing).unwrap_or(pose.heading),
@@ -701,8 +705,7 @@ impl CmunitedBrain {
         let target = goalkeeper_target(&seen, &self.field, -1.0, &self.agreement.goalkeeper);
         // Parallel to the goal line: the long frame across the goal; an omni keeper
         // moves along its line facing the ball, its kicker ready.
-        let across = (!(self.model.omni && self.tactics().omni_drive))
-            .then_some(std::f64::consts::FRAC_PI_2);
+        let across = (!self.omni_drives()).then_some(std::f64::consts::FRAC_PI_2);
         self.drive(me, pose, target, across, &[], false)
     }
 
@@ -774,7 +777,7 @@ impl CmunitedBrain {
         let seen = self.ball_for_skills(ball);
         // An omni robot faces the way it will kick the ball while it goes round it.
         let to_target = target - ball.position;
-        if self.tactics().omni_face_aim && to_target.norm() > 1.0 {
+        if self.omni_drives() && self.tactics().omni_face_aim && to_target.norm() > 1.0 {
             self.facing = Some(to_target.y.atan2(to_target.x));
         }
         let action = handle_ball(
@@ -1000,7 +1003,7 @@ impl Brain for CmunitedBrain {
             position: me.position,
             heading,
         };
-        self.facing = world.ball.map(|b| {
+        self.facing = world.ball.filter(|_| self.omni_drives()).map(|b| {
             let to_ball = b.position - pose.position;
             to_ball.y.atan2(to_ball.x)
         });
