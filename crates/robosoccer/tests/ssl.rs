@@ -179,6 +179,15 @@ fn ssl_clients_kick_in_our_ssl_simulator_on_the_ssl_field_and_a_game_is_recorded
         "{:?}",
         last.robots
     );
+    // The SSL robots drive omnidirectionally: the log keeps the sideways part of what
+    // was sent besides the wheel speeds.
+    let sideways = recording
+        .frames
+        .iter()
+        .flat_map(|f| f.robots.iter())
+        .filter(|r| r.sideways.is_some_and(|s| s.abs() > 0.0))
+        .count();
+    assert!(sideways > 100, "{sideways} robot-frames drove sideways");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

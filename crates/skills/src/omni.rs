@@ -4,8 +4,9 @@
 //! turn, and can face the ball or its aim all the way in.
 //!
 //! Its speed follows the reactive controller's slow-down ([`ControlGains`]: `alpha`, the
-//! slow radius and the arrival tolerance) and its turn is the go-to-pose turn (`beta`
-//! times the heading error, at most `beta_0`).
+//! slow radius and the arrival tolerance), in proportion to the distance left or, with
+//! `braking`, as its square root (a constant deceleration to a stop at the target), and
+//! its turn is the go-to-pose turn (`beta` times the heading error, at most `beta_0`).
 
 use crate::reactive_control::{ControlGains, SkillError};
 use field::{normalize_angle, Pose, RobotCommand, Vec2};
@@ -41,7 +42,9 @@ pub fn omni_go_to(
         });
     }
     // The go-to-point slow-down, never below the crawl that still arrives.
-    let speed = gains.alpha * (distance / gains.slow_radius).clamp(0.15, 1.0);
+    let ratio = (distance / gains.slow_radius).clamp(0.0, 1.0);
+    let ratio = if gains.braking { ratio.sqrt() } else { ratio };
+    let speed = gains.alpha * ratio.max(0.15);
     let v = to_target * (speed / distance);
     let (s, c) = pose.heading.sin_cos();
     Ok(RobotCommand::Local {
@@ -65,6 +68,27 @@ mod tests {
 
     fn parts(c: RobotCommand) -> (f64, f64, f64) {
         c.local_velocity(160.0)
+    }
+
+    #[test]
+    fn braking_covers_the_last_stretch_faster_and_still_stops_at_the_target() {
+        let pose = Pose::new(0.0, 0.0, 0.0);
+        let braking = ControlGains {
+            braking: true,
+            ..gains()
+        };
+        let speed = |d: f64, g: &ControlGains| {
+            let c = omni_go_to(&pose, Vec2::new(d, 0.0), 0.0, g).unwrap();
+            parts(c).0
+        };
+        // 200 mm short of the target, a quarter of the slow radius: half the base speed
+        // (the square root), where the proportional slow-down gives a quarter.
+        assert!((speed(200.0, &braking) - 1000.0).abs() < 1e-6);
+        assert!((speed(200.0, &gains()) - 500.0).abs() < 1e-6);
+        // Beyond the slow radius both drive at the base speed; at the target both stop.
+        assert!((speed(1600.0, &braking) - 2000.0).abs() < 1e-6);
+        let at = omni_go_to(&pose, Vec2::new(5.0, 0.0), 0.0, &braking).unwrap();
+        assert_eq!(at, RobotCommand::STOP);
     }
 
     #[test]

@@ -42,6 +42,11 @@ pub struct ControlGains {
     /// Targets further off either end than this turn the robot in place, rad (the
     /// paper's pi/4; at most pi/2).
     pub dead_zone: f64,
+    /// How an omnidirectional robot slows down within `slow_radius` ([`crate::omni`]):
+    /// false, in proportion to the distance left (the go-to-point slow-down); true, as
+    /// the square root of it, the speed from which a constant deceleration stops it
+    /// there, so that it covers the last few hundred millimetres several times faster.
+    pub braking: bool,
 }
 
 impl Default for ControlGains {
@@ -53,6 +58,7 @@ impl Default for ControlGains {
             slow_radius: 200.0,
             arrival_tolerance: 10.0,
             dead_zone: FRAC_PI_4,
+            braking: false,
         }
     }
 }
@@ -79,12 +85,16 @@ impl ControlGains {
 pub struct ControlParams {
     /// [`ControlGains::dead_zone`], rad.
     pub dead_zone: f64,
+    /// [`ControlGains::braking`] for omnidirectional robots (beyond the paper, whose
+    /// robots were differential drives: no effect on them).
+    pub omni_braking: bool,
 }
 
 impl Default for ControlParams {
     fn default() -> Self {
         ControlParams {
             dead_zone: FRAC_PI_4,
+            omni_braking: true,
         }
     }
 }
@@ -94,6 +104,7 @@ impl ControlParams {
     pub fn gains_for(&self, model: &RobotModel) -> ControlGains {
         ControlGains {
             dead_zone: self.dead_zone.clamp(0.0, PI / 2.0),
+            braking: self.omni_braking,
             ..ControlGains::for_robot(model)
         }
     }
@@ -255,7 +266,11 @@ mod tests {
     fn a_wider_dead_zone_edge_turns_on_an_arc_where_the_paper_turns_in_place() {
         let model = field::FieldProfile::Vss3v3.profile().robot;
         let paper = ControlParams::default().gains_for(&model);
-        let arcs = ControlParams { dead_zone: 1.1 }.gains_for(&model);
+        let arcs = ControlParams {
+            dead_zone: 1.1,
+            ..ControlParams::default()
+        }
+        .gains_for(&model);
         // 60 degrees off the front: in the paper's dead zone, not in the narrower one.
         let theta = 60f64.to_radians();
         let (v, omega) = reactive_velocity(theta, &paper);
@@ -269,7 +284,12 @@ mod tests {
         assert!(v < 0.0);
         // The edge never passes pi/2, where both ends are as far.
         assert_eq!(
-            ControlParams { dead_zone: 3.0 }.gains_for(&model).dead_zone,
+            ControlParams {
+                dead_zone: 3.0,
+                ..ControlParams::default()
+            }
+            .gains_for(&model)
+            .dead_zone,
             PI / 2.0
         );
     }

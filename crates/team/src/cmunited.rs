@@ -860,6 +860,7 @@ impl CmunitedBrain {
 
     fn auxiliary(
         &mut self,
+        world: &WorldModel,
         me: &RobotEstimate,
         pose: &Pose,
         ball: &BallEstimate,
@@ -892,15 +893,30 @@ impl CmunitedBrain {
             Some(a) => a.point(),
             None => self.home(self.number).unwrap_or(pose.position),
         };
+        if let Some(face) = self.one_touch_heading(point, seen.position, &world.opponents) {
+            self.facing = Some(face);
+        }
         self.drive(me, pose, point, None, obstacles, true)
     }
 
     /// True when this robot supports the active one (`support_team_size`): it is among
     /// the `support_count` inactive field robots nearest the ball.
     fn supports(&self, world: &WorldModel, ball: &BallEstimate, plan: &Plan) -> bool {
+        self.supporters(world, ball, plan)
+            .iter()
+            .any(|r| r.id.number as usize == self.number)
+    }
+
+    /// The supporters (`support_team_size`, `support_count`), the nearest the ball first.
+    fn supporters<'w>(
+        &self,
+        world: &'w WorldModel,
+        ball: &BallEstimate,
+        plan: &Plan,
+    ) -> Vec<&'w RobotEstimate> {
         let size = self.tactics().support_team_size;
         if size == 0 || self.roles.positions.len() < size {
-            return false;
+            return Vec::new();
         }
         let candidate = |n: usize| {
             self.class(n) != Some(PositionClass::Goalkeeper)
@@ -916,10 +932,60 @@ impl CmunitedBrain {
             let db = (b.position - ball.position).norm();
             da.total_cmp(&db)
         });
+        candidates.truncate(self.tactics().support_count);
         candidates
+    }
+
+    /// A supporter flanking the ball (`support_flank`): `distance` to one side of the
+    /// ball's line to the opponents' goal, level with the ball. The nearest supporter
+    /// keeps the side it is on; the others alternate from it.
+    fn flank(
+        &mut self,
+        world: &WorldModel,
+        me: &RobotEstimate,
+        pose: &Pose,
+        ball: &BallEstimate,
+        plan: &Plan,
+        obstacles: &[Obstacle],
+    ) -> RobotCommand {
+        let f = self.field;
+        let seen = self.ball_for_skills(ball);
+        let ball_at = seen.position + seen.velocity * self.agreement.ball_handling.lead_time;
+        let goal = Vec2::new(f.half_length(), 0.0);
+        let along = (goal - ball_at)
+            .try_normalize(1e-9)
+            .unwrap_or(Vec2::new(1.0, 0.0));
+        let across = Vec2::new(-along.y, along.x);
+        let side_of = |r: &RobotEstimate| {
+            if (r.position - ball_at).dot(&across) >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            }
+        };
+        let supporters = self.supporters(world, ball, plan);
+        let rank = supporters
             .iter()
-            .take(self.tactics().support_count)
-            .any(|r| r.id.number as usize == self.number)
+            .position(|r| r.id.number as usize == self.number)
+            .unwrap_or(0);
+        let first = supporters.first().map_or(1.0, |r| side_of(r));
+        let side = if rank % 2 == 0 { first } else { -first };
+        let spot = |side: f64| ball_at + across * side * self.tactics().support_flank;
+        // A side beyond the touch line is taken on the other side.
+        let inside = |p: Vec2| p.y.abs() <= f.half_width() - self.bodies.robot_radius;
+        let spot = if inside(spot(side)) || !inside(spot(-side)) {
+            spot(side)
+        } else {
+            spot(-side)
+        };
+        let spot = Vec2::new(
+            spot.x.clamp(-f.half_length(), f.half_length()),
+            spot.y.clamp(-f.half_width(), f.half_width()),
+        );
+        let face = self
+            .one_touch_heading(spot, ball_at, &world.opponents)
+            .unwrap_or_else(|| (ball_at - spot).y.atan2((ball_at - spot).x));
+        self.drive(me, pose, spot, Some(face), obstacles, true)
     }
 
     /// Stands `distance` from the ball on its line to the own goal, facing the ball.
@@ -945,11 +1011,13 @@ impl CmunitedBrain {
 
     fn inactive(
         &mut self,
+        world: &WorldModel,
         me: &RobotEstimate,
         pose: &Pose,
         ball: &BallEstimate,
         obstacles: &[Obstacle],
     ) -> RobotCommand {
+        let opponents = &world.opponents;
         let home = self.home(self.number).unwrap_or(pose.position);
         let [dx, dy] = self.tactics().inactive_follow;
         let guard = self.tactics().defender_guard;
@@ -972,8 +1040,29 @@ impl CmunitedBrain {
                 dy * (ball.position.y - home.y),
             )
         };
-        let face = (ball.position - spot).y.atan2((ball.position - spot).x);
+        let face = if self.class(self.number) == Some(PositionClass::Defender) {
+            None
+        } else {
+            self.one_touch_heading(spot, ball.position, opponents)
+        }
+        .unwrap_or_else(|| (ball.position - spot).y.atan2((ball.position - spot).x));
         self.drive(me, pose, spot, Some(face), obstacles, true)
+    }
+
+    /// How a robot at `at` faces to redirect a ball coming from `ball` at the goal with
+    /// one touch of its kicker (`one_touch`): towards its shot's aim, turned back
+    /// towards the ball as far as needed to keep the ball within `one_touch` of its
+    /// front. `None` when it is off, or the robot has no kicker or does not drive omni.
+    fn one_touch_heading(&self, at: Vec2, ball: Vec2, opponents: &[RobotEstimate]) -> Option<f64> {
+        let limit = self.tactics().one_touch;
+        if limit <= 0.0 || !self.omni_drives() || self.model.kick_speed.is_none() {
+            return None;
+        }
+        let to_ball = ball - at;
+        let to_aim = self.shot_target(at, opponents) - at;
+        let bearing = to_ball.y.atan2(to_ball.x);
+        let off = normalize_angle(to_aim.y.atan2(to_aim.x) - bearing);
+        Some(bearing + off.clamp(-limit, limit))
     }
 }
 
@@ -1055,7 +1144,7 @@ impl Brain for CmunitedBrain {
                 self.thought.kick = plan.kick_thought;
                 self.active(&world, &me, &pose, &ball, plan.kick, &obstacles)
             }
-            Mode::Auxiliary => self.auxiliary(&me, &pose, &ball, &obstacles),
+            Mode::Auxiliary => self.auxiliary(&world, &me, &pose, &ball, &obstacles),
             // Near the own goal a defender joins the active robot against the ball, so
             // that a crowd of opponents is held up rather than pushed through.
             Mode::Inactive
@@ -1070,11 +1159,15 @@ impl Brain for CmunitedBrain {
                 let screen = self.tactics().support_screen;
                 if screen > 0.0 {
                     self.screen(&me, &pose, &ball, screen, &obstacles)
+                } else if self.tactics().support_flank > 0.0
+                    && ball.position.x > self.tactics().support_flank_from
+                {
+                    self.flank(&world, &me, &pose, &ball, &plan, &obstacles)
                 } else {
                     self.active(&world, &me, &pose, &ball, None, &obstacles)
                 }
             }
-            Mode::Inactive => self.inactive(&me, &pose, &ball, &obstacles),
+            Mode::Inactive => self.inactive(&world, &me, &pose, &ball, &obstacles),
         }
     }
 
@@ -1154,6 +1247,17 @@ mod tests {
             restart: None,
         }
     }
+
+    /// Six a side with robot 4 just behind a ball at (1200, 0), robot 5 a little
+    /// farther on the +y side, robot 3 next; the goalkeeper and defenders far back.
+    const SIX_AT_THE_BALL: [Vec2; 6] = [
+        Vec2::new(-4400.0, 0.0),
+        Vec2::new(-3000.0, 500.0),
+        Vec2::new(-3000.0, -500.0),
+        Vec2::new(-2000.0, 0.0),
+        Vec2::new(900.0, 0.0),
+        Vec2::new(1000.0, 700.0),
+    ];
 
     const LINEUP: [Vec2; 5] = [
         Vec2::new(-1300.0, 0.0),
@@ -1334,14 +1438,7 @@ mod tests {
             panic!("the shipped agreement has six-a-side formations");
         };
         // The ball ahead of robot 4; robot 5 a little farther; the rest far back.
-        let spots = [
-            Vec2::new(-4400.0, 0.0),
-            Vec2::new(-3000.0, 500.0),
-            Vec2::new(-3000.0, -500.0),
-            Vec2::new(-2000.0, 0.0),
-            Vec2::new(900.0, 0.0),
-            Vec2::new(1000.0, 700.0),
-        ];
+        let spots = SIX_AT_THE_BALL;
         let mut model = world(
             Vec2::new(1200.0, 0.0),
             &spots,
@@ -1398,6 +1495,55 @@ mod tests {
                 Some("supporting")
             );
         }
+    }
+
+    #[test]
+    fn flanking_supporters_stand_either_side_of_an_upfield_ball_and_go_for_a_deep_one() {
+        let profile = FieldProfile::SslB.profile();
+        let Some(mut agreement) = LockerRoom::cmunited97().for_team(6) else {
+            panic!("the shipped agreement has six-a-side formations");
+        };
+        agreement.tactics.support_count = 2;
+        agreement.tactics.support_flank = 1000.0;
+        agreement.ball_handling.lead_time = 0.0;
+        // Robot 4 at the ball; robot 5 the nearest supporter, on the +y side; robot 3 next.
+        let spots = SIX_AT_THE_BALL;
+        let ball = Vec2::new(1200.0, 0.0);
+        let mut model = world(ball, &spots, tracking::Situation::default());
+        model.field = profile.field;
+        let target = |n: usize, model: &WorldModel| {
+            let mut brain = CmunitedBrain::new(n, agreement.clone(), Ablations::NONE, &profile);
+            brain.decide(model);
+            let thought = brain.thought().unwrap_or_default();
+            (thought.mode, thought.target.unwrap_or_default())
+        };
+        // Level with the ball, 1 m to each side of its line to the goal's centre.
+        let across = Vec2::new(profile.field.half_length(), 0.0) - ball;
+        let across = Vec2::new(-across.y, across.x).normalize() * 1000.0;
+        for (n, spot) in [(5, ball + across), (3, ball - across)] {
+            let (mode, at) = target(n, &model);
+            assert_eq!(mode.as_deref(), Some("supporting"), "robot {n}");
+            assert!((at - spot).norm() < 1e-6, "robot {n}: {at:?}, not {spot:?}");
+        }
+        // The same play in the own half: they go for the ball with the active robot.
+        let back = Vec2::new(-2700.0, 0.0);
+        // The goalkeeper and the defenders stay back, inside the field.
+        let deep: Vec<Vec2> = spots
+            .iter()
+            .enumerate()
+            .map(|(n, p)| {
+                if n < 4 {
+                    Vec2::new(p.x.min(-3500.0), p.y)
+                } else {
+                    p + back
+                }
+            })
+            .collect();
+        let mut model = world(ball + back, &deep, tracking::Situation::default());
+        model.field = profile.field;
+        let (mode, at) = target(5, &model);
+        assert_eq!(mode.as_deref(), Some("supporting"));
+        assert!((at - (ball + back)).norm() < 400.0, "{at:?}");
     }
 
     #[test]
@@ -1600,6 +1746,39 @@ mod tests {
             plain.decide(&world_at_frame(ball, &lineup, k));
             assert!(!plain.thought().unwrap_or_default().spinning);
         }
+    }
+
+    #[test]
+    fn a_robot_waiting_for_a_one_touch_shot_faces_between_the_ball_and_the_goal() {
+        let profile = FieldProfile::SslB.profile();
+        let mut agreement = LockerRoom::cmunited97();
+        agreement.tactics.one_touch = 0.8;
+        let brain = CmunitedBrain::new(4, agreement.clone(), Ablations::NONE, &profile);
+        let bearing = |from: Vec2, to: Vec2| (to - from).y.atan2((to - from).x);
+        // Far off the line from the ball to the goal: turned 0.8 rad from the ball
+        // towards the goal, so that the ball still meets its kicker.
+        let (at, ball) = (Vec2::new(3000.0, 1500.0), Vec2::new(0.0, 0.0));
+        let Some(face) = brain.one_touch_heading(at, ball, &[]) else {
+            panic!("one_touch is on for an SSL robot");
+        };
+        let from_ball = normalize_angle(face - bearing(at, ball));
+        let goal = Vec2::new(profile.field.half_length(), 0.0);
+        assert!((from_ball.abs() - 0.8).abs() < 1e-9, "{from_ball}");
+        assert!(
+            normalize_angle(bearing(at, goal) - face).abs()
+                < normalize_angle(bearing(at, goal) - bearing(at, ball)).abs()
+        );
+        // With the ball nearly the way to the goal: it faces its aim itself.
+        let ahead = Vec2::new(3800.0, 1000.0);
+        let face = brain.one_touch_heading(at, ahead, &[]).unwrap_or(f64::NAN);
+        let aim = brain.shot_target(at, &[]);
+        assert!((face - bearing(at, aim)).abs() < 1e-9, "{face}");
+        // Off, or a robot without a kicker: it faces the ball as before.
+        let off = CmunitedBrain::new(4, LockerRoom::cmunited97(), Ablations::NONE, &profile);
+        assert_eq!(off.one_touch_heading(at, ball, &[]), None);
+        let paper = FieldProfile::Robocup97.profile();
+        let no_kicker = CmunitedBrain::new(4, agreement, Ablations::NONE, &paper);
+        assert_eq!(no_kicker.one_touch_heading(at, ball, &[]), None);
     }
 
     fn test_brain(profile: &Profile) -> CmunitedBrain {

@@ -148,6 +148,15 @@ pub struct Tactics {
     /// the ball on the line from the ball to the own goal, so that an opponent dribbling
     /// at the goal runs into it, mm (0: it goes for the ball).
     pub support_screen: f64,
+    /// Instead of going for the ball, the supporters flank it: they stand this far to
+    /// each side of the ball's line to the opponents' goal, level with it (the nearest
+    /// supporter on the side it is on, the next on the other), clear of the crowd at the
+    /// ball and ready for the ball that squirts out of it, mm (0: they go for the ball).
+    /// With `one_touch` they face for a one-touch shot. `support_screen` goes first.
+    pub support_flank: f64,
+    /// The supporters flank only a ball beyond this line, mm along the field towards
+    /// the opponents' goal (0: the halfway line); nearer the own goal they go for it.
+    pub support_flank_from: f64,
     /// A robot of ours held with less confidence than this stops (the tracker's
     /// confidence falls by 0.8 a frame unseen: 0.1 is 11 frames). Lost in a blackout, a
     /// robot driving on a stale pose goes anywhere and is harder to find again.
@@ -160,6 +169,12 @@ pub struct Tactics {
     /// (from the ball to the aim) all the way in; false: they face the ball, which is
     /// the aim's direction once they are behind it.
     pub omni_face_aim: bool,
+    /// With `omni_drive` and a kicker, the field robots waiting upfield (inactive, or
+    /// meeting a pass) face for a one-touch shot: towards the opponents' goal, but never
+    /// more than this far off their bearing to the ball, so that a ball coming their way
+    /// still meets the kicker, which then redirects it at the goal, rad (0: they face
+    /// the ball).
+    pub one_touch: f64,
 }
 
 impl Default for Tactics {
@@ -192,9 +207,12 @@ impl Default for Tactics {
             contest_within: 1.0,
             spin_after: 0.0,
             support_screen: 0.0,
+            support_flank: 0.0,
+            support_flank_from: 0.0,
             stop_below_confidence: 0.1,
             omni_drive: true,
             omni_face_aim: true,
+            one_touch: 0.0,
         }
     }
 }
@@ -645,7 +663,10 @@ mod tests {
         // A size's control table replaces the top level's.
         assert_eq!(a.control, ControlParams::default());
         if let Some(three) = a.sizes.get_mut("3") {
-            three.control = Some(ControlParams { dead_zone: 1.1 });
+            three.control = Some(ControlParams {
+                dead_zone: 1.1,
+                ..ControlParams::default()
+            });
         }
         let Some(three) = a.for_team(3) else {
             panic!("no three-a-side agreement");

@@ -56,6 +56,10 @@ pub struct KickerConfig {
     /// robot's). In a crowd the ball is as often at a supporter's kicker as at the
     /// active robot's.
     pub supporters_kick: bool,
+    /// Every field robot shoots a ball at its kicker when it faces the goal mouth: the
+    /// robots waiting upfield and the receivers of passes too (one-touch shots, with
+    /// `[tactics] one_touch`). False: only the robots going for the ball.
+    pub receivers_shoot: bool,
     /// In a crowd (an opponent's centre within `crowd_radius` of the ball), anywhere on
     /// the field: the heading within this angle of straight upfield, knock the ball on at
     /// `clear_speed` out of the crowd, rad (0: never). Six omnidirectional chasers close
@@ -80,6 +84,7 @@ impl Default for KickerConfig {
             advance_clear: 600.0,
             advance_corridor: 150.0,
             supporters_kick: true,
+            receivers_shoot: false,
             crowd_within: 0.0,
             crowd_radius: 400.0,
         }
@@ -98,7 +103,8 @@ pub fn kick_speed(
     // with `supporters_kick` the robots going for the ball beside them.
     let mode = thought.mode.as_deref();
     let joins = config.supporters_kick && matches!(mode, Some("supporting" | "defending"));
-    if !(joins || matches!(mode, Some("active" | "clearing"))) {
+    let receives = config.receivers_shoot && matches!(mode, Some("inactive" | "auxiliary"));
+    if !(joins || receives || matches!(mode, Some("active" | "clearing"))) {
         return None;
     }
     let me = model.robot(number)?;
@@ -112,6 +118,10 @@ pub fn kick_speed(
     }
     if faces_goal_mouth(model, ball.position, heading, config.goal_margin) {
         return Some(config.shot_speed);
+    }
+    if receives {
+        // A robot not going for the ball only ever shoots.
+        return None;
     }
     if thought.mode.as_deref() == Some("clearing") {
         // The keeper clears any way but back past its own goal mouth: a keeper pushed
@@ -282,6 +292,45 @@ mod tests {
             None
         );
         assert_eq!(kick_speed(&model(0.0, front), 2, None, &config), None);
+    }
+
+    #[test]
+    fn with_receivers_shoot_a_waiting_robot_shoots_and_never_clears() {
+        let config = KickerConfig {
+            receivers_shoot: true,
+            ..KickerConfig::default()
+        };
+        let front = Vec2::new(1100.0, 0.0);
+        for mode in ["inactive", "auxiliary"] {
+            let waiting = Thought {
+                mode: Some(mode.into()),
+                ..Thought::default()
+            };
+            // Facing the goal mouth with the ball at its kicker: a one-touch shot.
+            assert_eq!(
+                kick_speed(&model(0.0, front), 2, Some(&waiting), &config),
+                Some(config.shot_speed),
+                "{mode}"
+            );
+            // In its own half facing upfield: no clearance, that is the active robot's.
+            let me = Vec2::new(-3000.0, 2000.0);
+            let world = model_at(me, 0.5, me + Vec2::new(88.0, 48.0));
+            assert_eq!(
+                kick_speed(&world, 2, Some(&waiting), &config),
+                None,
+                "{mode}"
+            );
+            // Off (the default): a waiting robot never kicks.
+            assert_eq!(
+                kick_speed(
+                    &model(0.0, front),
+                    2,
+                    Some(&waiting),
+                    &KickerConfig::default()
+                ),
+                None
+            );
+        }
     }
 
     #[test]

@@ -43,6 +43,7 @@ fn frame(t: f64) -> Frame {
                 thought: None,
                 driven: false,
                 wheels: None,
+                sideways: None,
             })
             .collect(),
         ball: Some([t, 20.0]),

@@ -122,6 +122,7 @@ impl GameLog {
             if let Some(c) = frame.sent.get(robot.id as usize) {
                 let (left, right) = c.wheel_speeds(profile.robot.wheel_base);
                 robot.wheels = Some([left.round(), right.round()]);
+                robot.sideways = Some(c.sideways().round()).filter(|s| *s != 0.0);
             }
         }
         view.events = std::mem::take(&mut self.pending);

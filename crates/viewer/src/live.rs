@@ -125,6 +125,7 @@ pub(crate) fn robot_view(
             .map(|t| t.map_points(|p| field::Vec2::new(tenth(p.x), tenth(p.y)), thousandth)),
         driven: false,
         wheels: None,
+        sideways: None,
     }
 }
 

@@ -81,6 +81,10 @@ pub struct RobotView {
     /// (a team playing elsewhere: `play --record`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wheels: Option<[f64; 2]>,
+    /// The sideways part of that command (an omnidirectional robot's, towards its left),
+    /// mm/s; absent when it drove none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sideways: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

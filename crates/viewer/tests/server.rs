@@ -44,6 +44,7 @@ fn frame(t: f64) -> Frame {
                 thought: None,
                 driven: false,
                 wheels: None,
+                sideways: None,
             })
             .collect(),
         ball: Some([10.0, 20.0]),
