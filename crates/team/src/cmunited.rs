@@ -899,15 +899,8 @@ impl CmunitedBrain {
         self.drive(me, pose, point, None, obstacles, true)
     }
 
-    /// True when this robot supports the active one (`support_team_size`): it is among
-    /// the `support_count` inactive field robots nearest the ball.
-    fn supports(&self, world: &WorldModel, ball: &BallEstimate, plan: &Plan) -> bool {
-        self.supporters(world, ball, plan)
-            .iter()
-            .any(|r| r.id.number as usize == self.number)
-    }
-
-    /// The supporters (`support_team_size`, `support_count`), the nearest the ball first.
+    /// The supporters of the active robot (`support_team_size`): the `support_count`
+    /// inactive field robots nearest the ball, the nearest first.
     fn supporters<'w>(
         &self,
         world: &'w WorldModel,
@@ -936,16 +929,17 @@ impl CmunitedBrain {
         candidates
     }
 
-    /// A supporter flanking the ball (`support_flank`): `distance` to one side of the
+    /// A supporter flanking the ball (`support_flank`): that far to one side of the
     /// ball's line to the opponents' goal, level with the ball. The nearest supporter
-    /// keeps the side it is on; the others alternate from it.
+    /// (`rank` 0, standing at `nearest`) keeps the side it is on; the others alternate
+    /// from it.
     fn flank(
         &mut self,
         world: &WorldModel,
         me: &RobotEstimate,
         pose: &Pose,
         ball: &BallEstimate,
-        plan: &Plan,
+        (rank, nearest): (usize, Vec2),
         obstacles: &[Obstacle],
     ) -> RobotCommand {
         let f = self.field;
@@ -956,19 +950,11 @@ impl CmunitedBrain {
             .try_normalize(1e-9)
             .unwrap_or(Vec2::new(1.0, 0.0));
         let across = Vec2::new(-along.y, along.x);
-        let side_of = |r: &RobotEstimate| {
-            if (r.position - ball_at).dot(&across) >= 0.0 {
-                1.0
-            } else {
-                -1.0
-            }
+        let first = if (nearest - ball_at).dot(&across) >= 0.0 {
+            1.0
+        } else {
+            -1.0
         };
-        let supporters = self.supporters(world, ball, plan);
-        let rank = supporters
-            .iter()
-            .position(|r| r.id.number as usize == self.number)
-            .unwrap_or(0);
-        let first = supporters.first().map_or(1.0, |r| side_of(r));
         let side = if rank % 2 == 0 { first } else { -first };
         let spot = |side: f64| ball_at + across * side * self.tactics().support_flank;
         // A side beyond the touch line is taken on the other side.
@@ -1017,7 +1003,6 @@ impl CmunitedBrain {
         ball: &BallEstimate,
         obstacles: &[Obstacle],
     ) -> RobotCommand {
-        let opponents = &world.opponents;
         let home = self.home(self.number).unwrap_or(pose.position);
         let [dx, dy] = self.tactics().inactive_follow;
         let guard = self.tactics().defender_guard;
@@ -1043,7 +1028,7 @@ impl CmunitedBrain {
         let face = if self.class(self.number) == Some(PositionClass::Defender) {
             None
         } else {
-            self.one_touch_heading(spot, ball.position, opponents)
+            self.one_touch_heading(spot, ball.position, &world.opponents)
         }
         .unwrap_or_else(|| (ball.position - spot).y.atan2((ball.position - spot).x));
         self.drive(me, pose, spot, Some(face), obstacles, true)
@@ -1139,22 +1124,32 @@ impl Brain for CmunitedBrain {
             .copied()
             .unwrap_or(Mode::Inactive);
         self.thought.mode = Some(mode.name().into());
-        match mode {
-            Mode::Active => {
+        // A supporter's rank among the supporters, and where the nearest of them stands.
+        let support = (mode == Mode::Inactive)
+            .then(|| {
+                let supporters = self.supporters(&world, &ball, &plan);
+                let rank = supporters
+                    .iter()
+                    .position(|r| r.id.number as usize == self.number)?;
+                Some((rank, supporters.first()?.position))
+            })
+            .flatten();
+        match (mode, support) {
+            (Mode::Active, _) => {
                 self.thought.kick = plan.kick_thought;
                 self.active(&world, &me, &pose, &ball, plan.kick, &obstacles)
             }
-            Mode::Auxiliary => self.auxiliary(&world, &me, &pose, &ball, &obstacles),
+            (Mode::Auxiliary, _) => self.auxiliary(&world, &me, &pose, &ball, &obstacles),
             // Near the own goal a defender joins the active robot against the ball, so
             // that a crowd of opponents is held up rather than pushed through.
-            Mode::Inactive
+            (Mode::Inactive, _)
                 if self.class(self.number) == Some(PositionClass::Defender)
                     && ball.position.x < -self.field.half_length() + self.tactics().jam_depth =>
             {
                 self.thought.mode = Some("defending".into());
                 self.active(&world, &me, &pose, &ball, None, &obstacles)
             }
-            Mode::Inactive if self.supports(&world, &ball, &plan) => {
+            (Mode::Inactive, Some(support)) => {
                 self.thought.mode = Some("supporting".into());
                 let screen = self.tactics().support_screen;
                 if screen > 0.0 {
@@ -1162,12 +1157,12 @@ impl Brain for CmunitedBrain {
                 } else if self.tactics().support_flank > 0.0
                     && ball.position.x > self.tactics().support_flank_from
                 {
-                    self.flank(&world, &me, &pose, &ball, &plan, &obstacles)
+                    self.flank(&world, &me, &pose, &ball, support, &obstacles)
                 } else {
                     self.active(&world, &me, &pose, &ball, None, &obstacles)
                 }
             }
-            Mode::Inactive => self.inactive(&world, &me, &pose, &ball, &obstacles),
+            (Mode::Inactive, None) => self.inactive(&world, &me, &pose, &ball, &obstacles),
         }
     }
 
