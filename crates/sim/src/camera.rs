@@ -16,8 +16,9 @@
 //! f32) and spares work only where its answer is known beforehand: each 4x4 block of
 //! pixels has the field box of its pixel centres, and a block wholly outside a shape by
 //! more than half a pixel is skipped, one wholly inside by as much is blended at full
-//! cover without the distance (four pixels at once with SSE2, the same operations lane by
-//! lane). The tests compare the frames with the plain per-pixel painter.
+//! cover without the distance. Both those rows and the rows of a block on a shape's edge
+//! (four covers, then one blend) are blended four pixels at once with SSE2, the same
+//! operations lane by lane. The tests compare the frames with the plain per-pixel painter.
 
 use field::{
     geometry::unit, Boundary, Calibration, CameraFrame, Markers, Palette, Profile, RobotState,
@@ -360,11 +361,23 @@ impl Renderer {
                     for v in (tv * TILE).max(v0)..=(tv * TILE + TILE - 1).min(v1) {
                         let i = v * w + ua;
                         let gains = &self.gain[i..i + TILE];
-                        blend4(&mut frame.rgb[i * 3..i * 3 + 12], gains, colour, 1.0);
+                        blend4(&mut frame.rgb[i * 3..i * 3 + 12], gains, colour, &[1.0; 4]);
                     }
                     continue;
                 }
+                let whole_rows = ua >= u0 && ub <= u1;
                 for v in (tv * TILE).max(v0)..=(tv * TILE + TILE - 1).min(v1) {
+                    if whole_rows && !full {
+                        // A row of four on the shape's edge: four covers, one blend (a
+                        // pixel at cover 0 keeps its bytes).
+                        let i = v * w + ua;
+                        let covers = self.covers4(i, &shape, scale);
+                        if covers != [0.0; 4] {
+                            let gains = &self.gain[i..i + TILE];
+                            blend4(&mut frame.rgb[i * 3..i * 3 + 12], gains, colour, &covers);
+                        }
+                        continue;
+                    }
                     for u in ua.max(u0)..=ub.min(u1) {
                         let i = v * w + u;
                         if full {
@@ -401,6 +414,35 @@ impl Renderer {
             return;
         }
         self.blend(frame, i, colour, cover);
+    }
+
+    /// [`Renderer::paint_pixel`]'s cover at the four pixels from `i` (0 where a pixel has
+    /// no field point), one shape's formula for all four so that it can vectorise.
+    #[inline]
+    fn covers4(&self, i: usize, shape: &Shape, scale: f64) -> [f32; 4] {
+        let points: &[[f32; 2]; 4] = match self.field_of_pixel[i..i + TILE].try_into() {
+            Ok(points) => points,
+            Err(_) => return [0.0; 4],
+        };
+        let cover = |d: f64| (0.5 - d * scale).clamp(0.0, 1.0) as f32;
+        let p = points.map(|[x, y]| (x as f64, y as f64));
+        let covers = match *shape {
+            Shape::Disc { centre, r } => p.map(|(x, y)| {
+                let d = Vec2::new(x, y) - centre;
+                cover(d.norm() - r)
+            }),
+            Shape::Rect {
+                centre,
+                ahead,
+                left,
+                hx,
+                hy,
+            } => p.map(|(x, y)| {
+                let d = Vec2::new(x, y) - centre;
+                cover((d.dot(&ahead).abs() - hx).max(d.dot(&left).abs() - hy))
+            }),
+        };
+        std::array::from_fn(|j| if p[j].0.is_nan() { 0.0 } else { covers[j] })
     }
 
     #[inline]
@@ -504,19 +546,19 @@ fn blend1(px: &mut [u8], gain: f32, colour: [u8; 3], cover: f32) {
     }
 }
 
-/// [`blend1`] on four consecutive pixels (`px`: 12 bytes, `gains`: 4).
+/// [`blend1`] on four consecutive pixels (`px`: 12 bytes, `gains` and `covers`: 4).
 #[inline]
-fn blend4(px: &mut [u8], gains: &[f32], colour: [u8; 3], cover: f32) {
+fn blend4(px: &mut [u8], gains: &[f32], colour: [u8; 3], covers: &[f32; 4]) {
     #[cfg(target_arch = "x86_64")]
     if let (Ok(px), Ok(gains)) = (px.try_into(), gains.try_into()) {
-        sse2::blend4(px, gains, colour, cover);
+        sse2::blend4(px, gains, colour, covers);
         return;
     }
-    blend4_portable(px, gains, colour, cover);
+    blend4_portable(px, gains, colour, covers);
 }
 
-fn blend4_portable(px: &mut [u8], gains: &[f32], colour: [u8; 3], cover: f32) {
-    for (px, &g) in px.chunks_exact_mut(3).zip(gains) {
+fn blend4_portable(px: &mut [u8], gains: &[f32], colour: [u8; 3], covers: &[f32; 4]) {
+    for ((px, &g), &cover) in px.chunks_exact_mut(3).zip(gains).zip(covers) {
         blend1(px, g, colour, cover);
     }
 }
@@ -530,7 +572,7 @@ mod sse2 {
     /// order (no fused multiply-add), and the cast's saturation as max (NaN to 0), min and
     /// truncation: the same bytes.
     #[inline]
-    pub(super) fn blend4(px: &mut [u8; 12], gains: &[f32; 4], colour: [u8; 3], cover: f32) {
+    pub(super) fn blend4(px: &mut [u8; 12], gains: &[f32; 4], colour: [u8; 3], covers: &[f32; 4]) {
         let [r, g, b] = colour.map(|c| c as f32);
         let lo = u64::from_le_bytes([px[0], px[1], px[2], px[3], px[4], px[5], px[6], px[7]]);
         let hi = u32::from_le_bytes([px[8], px[9], px[10], px[11]]);
@@ -548,27 +590,30 @@ mod sse2 {
                 _mm_cvtepi32_ps(_mm_unpackhi_epi16(w0, zero)),
                 _mm_cvtepi32_ps(_mm_unpacklo_epi16(w1, zero)),
             ];
-            let gain = _mm_loadu_ps(gains.as_ptr());
+            let (gain, cover) = (_mm_loadu_ps(gains.as_ptr()), _mm_loadu_ps(covers.as_ptr()));
             // Lane j of group k is byte 4k + j: pixel (4k + j) / 3, channel (4k + j) % 3.
             let lanes = [
                 (
                     _mm_shuffle_ps::<0b01_00_00_00>(gain, gain),
+                    _mm_shuffle_ps::<0b01_00_00_00>(cover, cover),
                     _mm_setr_ps(r, g, b, r),
                 ),
                 (
                     _mm_shuffle_ps::<0b10_10_01_01>(gain, gain),
+                    _mm_shuffle_ps::<0b10_10_01_01>(cover, cover),
                     _mm_setr_ps(g, b, r, g),
                 ),
                 (
                     _mm_shuffle_ps::<0b11_11_11_10>(gain, gain),
+                    _mm_shuffle_ps::<0b11_11_11_10>(cover, cover),
                     _mm_setr_ps(b, r, g, b),
                 ),
             ];
-            let (cover, half) = (_mm_set1_ps(cover), _mm_set1_ps(0.5));
+            let half = _mm_set1_ps(0.5);
             let (floor, ceiling) = (_mm_setzero_ps(), _mm_set1_ps(255.0));
             let mut ints = [zero; 3];
-            for k in 0..3 {
-                let new = _mm_mul_ps(lanes[k].1, lanes[k].0);
+            for (k, &(gain, cover, colour)) in lanes.iter().enumerate() {
+                let new = _mm_mul_ps(colour, gain);
                 let v = _mm_add_ps(
                     _mm_add_ps(old[k], _mm_mul_ps(_mm_sub_ps(new, old[k]), cover)),
                     half,
@@ -937,15 +982,16 @@ mod tests {
             // Lit and over-lit gains (to reach the saturation), edge and full covers.
             let gains: [f32; 4] = std::array::from_fn(|_| rng.random_range(0.0..1.3));
             let colour = [rng.random(), rng.random(), rng.random()];
-            let cover = match k % 4 {
+            let covers: [f32; 4] = std::array::from_fn(|j| match (k + j) % 5 {
                 0 => 1.0,
                 1 => rng.random_range(0.0..1e-3),
+                2 => 0.0,
                 _ => rng.random_range(0.0..1.0),
-            };
+            });
             let (mut fast, mut plain) = (px, px);
-            blend4(&mut fast, &gains, colour, cover);
-            blend4_portable(&mut plain, &gains, colour, cover);
-            assert_eq!(fast, plain, "{px:?} {gains:?} {colour:?} {cover}");
+            blend4(&mut fast, &gains, colour, &covers);
+            blend4_portable(&mut plain, &gains, colour, &covers);
+            assert_eq!(fast, plain, "{px:?} {gains:?} {colour:?} {covers:?}");
             changed += usize::from(fast != px);
         }
         assert!(changed > 10000, "{changed}");

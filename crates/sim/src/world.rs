@@ -77,6 +77,41 @@ struct SimRobot {
     touching: bool,
 }
 
+/// A physics pipeline whose solver has run joints once, for a world that has none.
+///
+/// Why: our worlds have no joints, so rapier's solver clears its four joint buffers every
+/// step while they have never been allocated: `memset` on a dangling pointer with a
+/// length of 0. glibc's AVX-512 `memset` answers a length under 64 with a masked store,
+/// and a masked store to an unmapped page, even with every lane masked off, costs the
+/// processor a fault-suppression assist: on the AMD EPYC machines here a fifth of the
+/// time of a two-robot step. Allocated once, the buffers keep their capacity. The scene
+/// that allocates all four runs in a world of its own (ours is left as it was, so matches
+/// are the same): one colour of 65 joints to a fixed anchor takes rapier's SIMD path (64
+/// or more), a second joint on one of those bodies its scalar path.
+fn pipeline_with_joint_buffers(parameters: IntegrationParameters) -> PhysicsPipeline {
+    const SIMD_JOINTS: usize = 65;
+    let mut scene = PhysicsWorld::new();
+    scene.gravity = Vector::ZERO;
+    scene.integration_parameters = parameters;
+    let anchor = scene.insert_body(RigidBodyBuilder::fixed());
+    let bodies: Vec<RigidBodyHandle> = (0..SIMD_JOINTS)
+        .map(|i| {
+            scene.insert_body(
+                RigidBodyBuilder::dynamic()
+                    .translation(Vector::new(i as Real, 0.0))
+                    .additional_mass(1.0),
+            )
+        })
+        .collect();
+    let joint = || FixedJointBuilder::new().local_anchor1(Vector::new(0.0, 1.0));
+    for &body in &bodies {
+        scene.insert_impulse_joint(anchor, body, joint());
+    }
+    scene.insert_impulse_joint(bodies[0], bodies[1], joint());
+    scene.step();
+    scene.physics_pipeline
+}
+
 /// The physics of a match: robots, ball, walls and goals of one profile.
 pub struct Simulator {
     profile: Profile,
@@ -105,6 +140,7 @@ impl Simulator {
         world.gravity = Vector::ZERO;
         world.integration_parameters.dt = (1.0 / config.physics_rate) as Real;
         world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
+        world.physics_pipeline = pipeline_with_joint_buffers(world.integration_parameters);
         arena::build(
             &mut world,
             &profile.field,
@@ -439,5 +475,52 @@ impl Simulator {
             ball,
             robots,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use field::FieldProfile;
+
+    /// A scrum: both teams driving at the ball and each other, for 1200 steps.
+    fn scrum(fresh_pipeline: bool) -> Vec<WorldState> {
+        let p = FieldProfile::Robocup97.profile();
+        let frames = [p.frames.player; 3];
+        let mut sim = Simulator::new(&p, [&frames[..], &frames[..]], SimConfig::default(), 3);
+        if fresh_pipeline {
+            sim.world.physics_pipeline = PhysicsPipeline::new();
+        }
+        let ids: Vec<RobotId> = sim.robot_ids().collect();
+        for (i, &id) in ids.iter().enumerate() {
+            let side = if id.team == TeamColor::Blue {
+                -1.0
+            } else {
+                1.0
+            };
+            let pose = Pose::new(side * 300.0, (i % 3) as f64 * 150.0 - 150.0, 0.0);
+            sim.place_robot(id, pose).unwrap();
+            let command = RobotCommand::Wheels {
+                left: -side * 600.0,
+                right: -side * (500.0 + 50.0 * i as f64),
+            };
+            sim.command(id, command).unwrap();
+        }
+        sim.place_ball(Vec2::new(0.0, 20.0), Vec2::new(0.0, 300.0));
+        (0..1200)
+            .map(|_| {
+                sim.step();
+                sim.state()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_pipeline_with_allocated_joint_buffers_plays_as_a_fresh_one() {
+        let (warmed, fresh) = (scrum(false), scrum(true));
+        assert!(warmed == fresh);
+        // The scrum had contacts to get right: the robots met.
+        let last = &warmed[warmed.len() - 1];
+        assert!(last.robots.iter().any(|r| r.pose.position.x.abs() < 150.0));
     }
 }
