@@ -88,11 +88,15 @@ struct SimRobot {
 /// that allocates all four runs in a world of its own (ours is left as it was, so matches
 /// are the same): one colour of 65 joints to a fixed anchor takes rapier's SIMD path (64
 /// or more), a second joint on one of those bodies its scalar path.
-fn pipeline_with_joint_buffers(parameters: IntegrationParameters) -> PhysicsPipeline {
+fn pipeline_with_joint_buffers() -> PhysicsPipeline {
     const SIMD_JOINTS: usize = 65;
     let mut scene = PhysicsWorld::new();
     scene.gravity = Vector::ZERO;
-    scene.integration_parameters = parameters;
+    // One pass is enough to allocate: the scene's motion does not matter.
+    scene.integration_parameters.num_solver_iterations = 1;
+    scene
+        .integration_parameters
+        .num_internal_stabilization_iterations = 0;
     let anchor = scene.insert_body(RigidBodyBuilder::fixed());
     let bodies: Vec<RigidBodyHandle> = (0..SIMD_JOINTS)
         .map(|i| {
@@ -140,7 +144,7 @@ impl Simulator {
         world.gravity = Vector::ZERO;
         world.integration_parameters.dt = (1.0 / config.physics_rate) as Real;
         world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
-        world.physics_pipeline = pipeline_with_joint_buffers(world.integration_parameters);
+        world.physics_pipeline = pipeline_with_joint_buffers();
         arena::build(
             &mut world,
             &profile.field,
