@@ -144,8 +144,6 @@ pub struct Match {
     judged: WorldState,
     /// The world models the teams decided the last frame on (blue, yellow).
     models: Option<[WorldModel; 2]>,
-    /// The last camera frame (`camera` perception).
-    camera_frame: Option<CameraFrame>,
     /// A robot driven from outside (the joystick), and its command.
     driven: Option<(RobotId, RobotCommand)>,
     /// The faults struck on the home team (`--faults`), and how its tracker came back.
@@ -301,7 +299,6 @@ impl Match {
             frame: 0,
             server_errors: 0,
             models: None,
-            camera_frame: None,
             driven: None,
             injector: None,
             recoveries: Vec::new(),
@@ -429,19 +426,15 @@ impl Match {
             Perception::Detections | Perception::Camera => {
                 let frame = match &mut self.camera {
                     Some((renderer, vision)) => {
-                        // The last frame's pixels make the buffer of this one.
-                        let buffer = self.camera_frame.take().map(|f| f.rgb).unwrap_or_default();
-                        let (image, _, _) = renderer.render_reusing(&state, buffer);
+                        let (image, _, _) = renderer.render_frame(&state);
                         // The renderer makes frames of the configured size.
-                        let seen = vision
-                            .process(&image)
+                        vision
+                            .process(image)
                             .map(|seen| seen.detection_frame(state.t))
                             .unwrap_or_else(|_| DetectionFrame {
                                 t: state.t,
                                 ..Default::default()
-                            });
-                        self.camera_frame = Some(image);
-                        seen
+                            })
                     }
                     // The paper's vision reads no robot numbers: the trackers must tell
                     // the robots apart themselves.
@@ -660,7 +653,7 @@ impl Match {
 
     /// The last frame of the simulated camera (`camera` perception).
     pub fn camera_frame(&self) -> Option<&CameraFrame> {
-        self.camera_frame.as_ref()
+        self.camera.as_ref().and_then(|(r, _)| r.last_frame())
     }
 
     /// The camera's calibration (`camera` perception).

@@ -258,6 +258,7 @@ fn bench_json_reports_every_figure_in_one_object() {
         ("vision", "vision_ms"),
         ("vision", "read_once_ms"),
         ("vision", "render_ms"),
+        ("vision", "render_empty_ms"),
         ("skills", "decision_us"),
         ("team", "frame_us"),
         ("server", "commands_per_s"),

@@ -7,8 +7,8 @@
 //! static scene (field, lines, walls, goals, lighting) are computed when the renderer is
 //! built. The objects and specks are painted onto a kept copy of the static scene, the
 //! frame is that copy plus a slice of a precomputed noise texture (one pass over the
-//! image, AVX2 where the processor has it, into the caller's buffer with
-//! [`Renderer::render_reusing`]), and the painted rectangles are then put back from the
+//! image, AVX2 where the processor has it, into the renderer's own frame with
+//! [`Renderer::render_frame`]), and the painted rectangles are then put back from the
 //! static scene: a frame costs about one copy of the image and the few pixels under the
 //! objects.
 //!
@@ -74,6 +74,8 @@ pub struct Renderer {
     /// For each `TILE` x `TILE` block of pixels (row-major, `tiles_wide` a row), the field
     /// box of its pixel centres: [min x, max x, min y, max y] (infinite when it has none).
     tiles: Vec<[f32; 4]>,
+    /// For each tile, a disc holding its field box: [centre x, centre y, radius], mm.
+    tile_discs: Vec<[f64; 3]>,
     /// For each tile: every one of its pixels has a field point.
     tile_complete: Vec<bool>,
     tiles_wide: usize,
@@ -87,6 +89,8 @@ pub struct Renderer {
     canvas: Vec<u8>,
     /// Pixel rectangles painted on `canvas` this frame: [u0, u1, v0, v1], inclusive.
     painted: Vec<[usize; 4]>,
+    /// The last frame made (no pixels before the first).
+    frame: CameraFrame,
     rng: ChaCha8Rng,
     /// Paint orientation patches on both teams (self-play) or only on blue.
     pub patches_on_both_teams: bool,
@@ -152,6 +156,17 @@ impl Renderer {
             let t = &mut tiles[tile];
             *t = [t[0].min(x), t[1].max(x), t[2].min(y), t[3].max(y)];
         }
+        let tile_discs = tiles
+            .iter()
+            .map(|&b| {
+                let [x0, x1, y0, y1] = b.map(f64::from);
+                [
+                    (x0 + x1) / 2.0,
+                    (y0 + y1) / 2.0,
+                    (x1 - x0).hypot(y1 - y0) / 2.0,
+                ]
+            })
+            .collect();
         let palette = Palette::default();
         let mut background = vec![0u8; w * h * 3];
         for i in 0..w * h {
@@ -164,7 +179,7 @@ impl Renderer {
         }
         let normal = Normal::new(0.0, noise.sensor_sigma.max(0.0))
             .unwrap_or_else(|_| Normal::new(0.0, 0.0).expect("zero is valid"));
-        let noise_texture = (0..w * h * 6)
+        let noise_texture: Vec<i8> = (0..w * h * 6)
             .map(|_| normal.sample(&mut rng).round().clamp(-127.0, 127.0) as i8)
             .collect();
         Renderer {
@@ -175,6 +190,7 @@ impl Renderer {
             noise,
             field_of_pixel,
             tiles,
+            tile_discs,
             tile_complete,
             tiles_wide,
             gain,
@@ -182,6 +198,12 @@ impl Renderer {
             background,
             noise_texture,
             painted: Vec::new(),
+            frame: CameraFrame {
+                t: 0.0,
+                width: w as u32,
+                height: h as u32,
+                rgb: Vec::new(),
+            },
             rng,
             patches_on_both_teams: true,
         }
@@ -191,21 +213,21 @@ impl Renderer {
         &self.calibration
     }
 
-    /// Renders `state`, and says where it drew the ball and each robot.
+    /// Renders `state` into a new frame, and says where it drew the ball and each robot.
     pub fn render(
         &mut self,
         state: &WorldState,
     ) -> (CameraFrame, Option<Drawn>, Vec<(RobotState, Drawn)>) {
-        self.render_reusing(state, Vec::new())
+        let (frame, ball, robots) = self.render_frame(state);
+        (frame.clone(), ball, robots)
     }
 
-    /// [`Renderer::render`], writing the frame into `buffer` (any contents, typically the
-    /// previous frame's pixels) instead of a new allocation: the same frame, byte for byte.
-    pub fn render_reusing(
+    /// [`Renderer::render`] into the renderer's own frame (kept until the next one), which
+    /// spares the caller a frame's allocation and copy: the same frame, byte for byte.
+    pub fn render_frame(
         &mut self,
         state: &WorldState,
-        buffer: Vec<u8>,
-    ) -> (CameraFrame, Option<Drawn>, Vec<(RobotState, Drawn)>) {
+    ) -> (&CameraFrame, Option<Drawn>, Vec<(RobotState, Drawn)>) {
         let (w, h) = (
             self.calibration.width as usize,
             self.calibration.height as usize,
@@ -245,12 +267,8 @@ impl Renderer {
                 field_mm: [ball.x, ball.y],
             });
         self.paint_specks(&mut canvas, &mut painted);
-        let frame = CameraFrame {
-            t: state.t,
-            width: w as u32,
-            height: h as u32,
-            rgb: self.with_sensor_noise(&canvas.rgb, buffer),
-        };
+        self.add_sensor_noise(&canvas.rgb);
+        self.frame.t = state.t;
         // Erase what was painted: the canvas is the static scene again.
         for &[u0, u1, v0, v1] in &painted {
             for v in v0..=v1 {
@@ -260,7 +278,12 @@ impl Renderer {
         }
         self.canvas = canvas.rgb;
         self.painted = painted;
-        (frame, drawn_ball, drawn_robots)
+        (&self.frame, drawn_ball, drawn_robots)
+    }
+
+    /// The last frame rendered, if any.
+    pub fn last_frame(&self) -> Option<&CameraFrame> {
+        (!self.frame.rgb.is_empty()).then_some(&self.frame)
     }
 
     fn paint_robot(
@@ -347,10 +370,25 @@ impl Renderer {
         for tv in v0 / TILE..=v1 / TILE {
             for tu in u0 / TILE..=u1 / TILE {
                 let full = if tiled {
-                    let field_box = self.tiles[tv * self.tiles_wide + tu].map(f64::from);
-                    match shape.over_box(field_box, margin) {
-                        Some(full) => full,
-                        None => continue,
+                    let tile = tv * self.tiles_wide + tu;
+                    // First the disc round the tile: the shape's distance changes no faster
+                    // than the distance moved, so its value at the disc's centre can settle
+                    // the whole tile in a few operations. (NaN, no field point, falls
+                    // through to the box.)
+                    let [x, y, radius] = self.tile_discs[tile];
+                    let at_centre = shape.distance(Vec2::new(x, y));
+                    if at_centre - radius >= margin {
+                        continue;
+                    }
+                    if at_centre + radius <= -margin {
+                        true
+                    } else {
+                        let [x0, x1, y0, y1] = self.tiles[tile];
+                        let field_box = [x0 as f64, x1 as f64, y0 as f64, y1 as f64];
+                        match shape.over_box(field_box, margin) {
+                            Some(full) => full,
+                            None => continue,
+                        }
                     }
                 } else {
                     false
@@ -427,24 +465,33 @@ impl Renderer {
             Err(_) => return [0.0; 4],
         };
         let cover = |d: f64| (0.5 - d * scale).clamp(0.0, 1.0) as f32;
-        let p = points.map(|[x, y]| (x as f64, y as f64));
-        let covers = match *shape {
-            Shape::Disc { centre, r } => p.map(|(x, y)| {
-                let d = Vec2::new(x, y) - centre;
-                cover(d.norm() - r)
-            }),
+        let mut covers = [0.0; 4];
+        match *shape {
+            Shape::Disc { centre, r } => {
+                for (cover_j, &[x, y]) in covers.iter_mut().zip(points) {
+                    let d = Vec2::new(x as f64, y as f64) - centre;
+                    *cover_j = cover(d.norm() - r);
+                }
+            }
             Shape::Rect {
                 centre,
                 ahead,
                 left,
                 hx,
                 hy,
-            } => p.map(|(x, y)| {
-                let d = Vec2::new(x, y) - centre;
-                cover((d.dot(&ahead).abs() - hx).max(d.dot(&left).abs() - hy))
-            }),
-        };
-        std::array::from_fn(|j| if p[j].0.is_nan() { 0.0 } else { covers[j] })
+            } => {
+                for (cover_j, &[x, y]) in covers.iter_mut().zip(points) {
+                    let d = Vec2::new(x as f64, y as f64) - centre;
+                    *cover_j = cover((d.dot(&ahead).abs() - hx).max(d.dot(&left).abs() - hy));
+                }
+            }
+        }
+        for (cover_j, &[x, _]) in covers.iter_mut().zip(points) {
+            if x.is_nan() {
+                *cover_j = 0.0;
+            }
+        }
+        covers
     }
 
     #[inline]
@@ -493,22 +540,22 @@ impl Renderer {
         }
     }
 
-    /// `image` with the sensor noise added, into `out`: one pass that reads the image and
-    /// a slice of the noise texture from a random offset, and writes the frame.
-    fn with_sensor_noise(&mut self, image: &[u8], mut out: Vec<u8>) -> Vec<u8> {
+    /// Makes `self.frame` the painted `image` plus sensor noise: one pass that reads the
+    /// image and a slice of the noise texture from a random offset, and writes the frame.
+    fn add_sensor_noise(&mut self, image: &[u8]) {
         let n = image.len();
         let offset = self.rng.random_range(0..=(self.noise_texture.len() - n));
         let noise = &self.noise_texture[offset..offset + n];
+        let out = &mut self.frame.rgb;
         out.clear();
         out.reserve(n);
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor has AVX2 (checked just above).
-            unsafe { add_noise_avx2(image, noise, &mut out) };
-            return out;
+            unsafe { add_noise_avx2(image, noise, out) };
+            return;
         }
-        add_noise(image, noise, &mut out);
-        out
+        add_noise(image, noise, out);
     }
 
     /// A fresh generator state, for a renderer that must replay.
@@ -520,14 +567,15 @@ impl Renderer {
 /// Appends `image + noise` to `out`, saturating at 0 and 255.
 #[inline(always)]
 fn add_noise(image: &[u8], noise: &[i8], out: &mut Vec<u8>) {
-    // Saturating u8 + i8 as a signed saturating add around 128, which vectorises:
+    out.extend(image.iter().zip(noise).map(|(&p, &z)| noised(p, z)));
+}
+
+/// `p + z`, saturating at 0 and 255.
+#[inline(always)]
+fn noised(p: u8, z: i8) -> u8 {
+    // A signed saturating add around 128, which vectorises:
     // clamp(p + z, 0, 255) = clamp((p - 128) + z, -128, 127) + 128.
-    out.extend(
-        image
-            .iter()
-            .zip(noise)
-            .map(|(&p, &z)| (((p ^ 0x80) as i8).saturating_add(z) as u8) ^ 0x80),
-    );
+    (((p ^ 0x80) as i8).saturating_add(z) as u8) ^ 0x80
 }
 
 /// [`add_noise`] compiled for AVX2 (32 bytes a step instead of SSE2's 16): the same
@@ -876,6 +924,39 @@ mod tests {
         }
     }
 
+    /// The plain way to make a frame: paint on a fresh copy of the scene with the plain
+    /// painter and the renderer's specks, drawing from `rng`; returns the clean painted
+    /// scene and the frame's slice of the noise texture.
+    fn plain_frame(
+        renderer: &mut Renderer,
+        state: &WorldState,
+        mut rng: ChaCha8Rng,
+    ) -> (CameraFrame, Vec<i8>) {
+        let mut plain = CameraFrame {
+            t: state.t,
+            width: renderer.calibration.width,
+            height: renderer.calibration.height,
+            rgb: renderer.background.clone(),
+        };
+        let mut sink = Vec::new();
+        for robot in &state.robots {
+            plain_paint_robot(renderer, &mut plain, robot);
+        }
+        let (ball, r) = (state.ball.position, renderer.ball_radius);
+        let colour = renderer.palette.ball;
+        let disc = |p: Vec2| (p - ball).norm() - r;
+        plain_paint(renderer, &mut plain, ball, r, disc, colour);
+        std::mem::swap(&mut renderer.rng, &mut rng);
+        renderer.paint_specks(&mut plain, &mut sink);
+        let n = plain.rgb.len();
+        let offset = renderer
+            .rng
+            .random_range(0..=(renderer.noise_texture.len() - n));
+        std::mem::swap(&mut renderer.rng, &mut rng);
+        let noise = renderer.noise_texture[offset..offset + n].to_vec();
+        (plain, noise)
+    }
+
     #[test]
     fn frames_are_the_static_scene_painted_and_noised_with_nothing_left_behind() {
         let profile = FieldProfile::Robocup97.profile();
@@ -884,39 +965,15 @@ mod tests {
             Renderer::new(&profile, Calibration::default(), CameraNoise::default(), 9);
         for k in 0..5 {
             let state = crate::scenes::random_scene(&profile, &mut rng, k as f64 / 30.0);
-            let mut reference_rng = renderer.rng.clone();
+            let before = renderer.rng.clone();
+            let (mut plain, noise) = plain_frame(&mut renderer, &state, before);
             let frame = renderer.render(&state).0;
             assert!(renderer.canvas == renderer.background, "frame {k}");
-            // The plain way: paint on a fresh copy of the scene, add the noise in place.
-            let mut plain = CameraFrame {
-                rgb: renderer.background.clone(),
-                ..frame.clone()
-            };
-            let mut sink = Vec::new();
-            for robot in &state.robots {
-                plain_paint_robot(&renderer, &mut plain, robot);
+            for (px, z) in plain.rgb.iter_mut().zip(noise) {
+                *px = px.saturating_add_signed(z);
             }
-            let (ball, r) = (state.ball.position, renderer.ball_radius);
-            let colour = renderer.palette.ball;
-            plain_paint(
-                &renderer,
-                &mut plain,
-                ball,
-                r,
-                |p| (p - ball).norm() - r,
-                colour,
-            );
-            std::mem::swap(&mut renderer.rng, &mut reference_rng);
-            renderer.paint_specks(&mut plain, &mut sink);
-            let n = plain.rgb.len();
-            let offset = renderer
-                .rng
-                .random_range(0..=(renderer.noise_texture.len() - n));
-            for (px, z) in plain.rgb.iter_mut().zip(&renderer.noise_texture[offset..]) {
-                *px = px.saturating_add_signed(*z);
-            }
-            std::mem::swap(&mut renderer.rng, &mut reference_rng);
             assert!(plain == frame, "frame {k}");
+            assert!(Some(&frame) == renderer.last_frame());
             assert!(frame.rgb != renderer.background);
         }
     }

@@ -358,9 +358,9 @@ pub fn serve(config: &ServeConfig) -> std::io::Result<ServeReport> {
         // What the cameras see, as ssl-vision sends it.
         let frame = match &mut camera {
             Some((renderer, vision)) => {
-                let (image, _, _) = renderer.render(&state);
+                let (image, _, _) = renderer.render_frame(&state);
                 let mut frame = vision
-                    .process(&image)
+                    .process(image)
                     .map(|seen| seen.detection_frame(state.t))
                     .unwrap_or_default();
                 read_robot_numbers(&mut frame, &state);

@@ -100,8 +100,11 @@ pub struct VisionBench {
     pub vision_ms: f64,
     /// Mean time to read every byte of a frame once, the floor, ms per frame.
     pub read_once_ms: f64,
-    /// Mean time to render a frame into the last frame's buffer (as a match does), ms.
+    /// Mean time to render a frame over the last one (as a match does), ms.
     pub render_ms: f64,
+    /// Of that, what a frame costs with nothing on the field: the sensor noise's pass over
+    /// the image and the specks, ms; the rest is painting the robots and the ball.
+    pub render_empty_ms: f64,
 }
 
 /// Renders `frames` random scenes and times vision over them `rounds` times.
@@ -115,19 +118,31 @@ pub fn vision(frames: usize, rounds: usize, seed: u64) -> VisionBench {
     let scenes: Vec<field::WorldState> = (0..frames)
         .map(|k| sim::scenes::random_scene(&profile, &mut rng, k as f64 / 30.0))
         .collect();
-    // Only the rendering is timed: each frame reuses the last one's buffer, as a match
-    // does, and its copy for the vision rounds is made outside the clock.
+    // Only the rendering is timed: each frame is drawn over the last one, as in a
+    // match, and its copy for the vision rounds is made outside the clock.
     let mut images = Vec::with_capacity(frames);
-    let mut buffer = Vec::new();
     let mut render_s = 0.0;
     for scene in &scenes {
         let started = Instant::now();
-        let (frame, _, _) = renderer.render_reusing(scene, buffer);
+        let (frame, _, _) = renderer.render_frame(scene);
         render_s += started.elapsed().as_secs_f64();
         images.push(frame.clone());
-        buffer = frame.rgb;
     }
     let render_ms = render_s * 1000.0 / frames as f64;
+    // The same frames with no robot and the ball far outside the image.
+    let empty = field::WorldState {
+        t: 0.0,
+        ball: field::BallState {
+            position: field::Vec2::new(1e6, 1e6),
+            velocity: field::Vec2::zeros(),
+        },
+        robots: Vec::new(),
+    };
+    let started = Instant::now();
+    for _ in 0..frames {
+        std::hint::black_box(renderer.render_frame(&empty).0.rgb.len());
+    }
+    let render_empty_ms = started.elapsed().as_secs_f64() * 1000.0 / frames as f64;
     let mut pipeline = vision::Vision::new(config);
     let mut found = 0usize;
     let started = Instant::now();
@@ -158,6 +173,7 @@ pub fn vision(frames: usize, rounds: usize, seed: u64) -> VisionBench {
         vision_ms,
         read_once_ms,
         render_ms,
+        render_empty_ms,
     }
 }
 

@@ -61,13 +61,15 @@ fn match_line(r: &bench::BenchResult) -> String {
 
 fn vision_line(r: &bench::VisionBench) -> String {
     format!(
-        "vision: {:.3} ms per 640x480 frame ({:.0} frames/s, {:.1}x reading the frame once); reading the frame once: {:.3} ms; rendering: {:.3} ms ({:.1}x reading it once)",
+        "vision: {:.3} ms per 640x480 frame ({:.0} frames/s, {:.1}x reading the frame once); reading the frame once: {:.3} ms; rendering: {:.3} ms ({:.1}x reading it once, {:.1}x vision; an empty field, noise and specks alone: {:.3} ms)",
         r.vision_ms,
         1000.0 / r.vision_ms,
         r.vision_ms / r.read_once_ms,
         r.read_once_ms,
         r.render_ms,
-        r.render_ms / r.read_once_ms
+        r.render_ms / r.read_once_ms,
+        r.render_ms / r.vision_ms,
+        r.render_empty_ms
     )
 }
 
