@@ -1081,8 +1081,10 @@ impl Brain for CmunitedBrain {
             let to_ball = b.position - pose.position;
             to_ball.y.atan2(to_ball.x)
         });
+        let avoid_opponents = self.tactics().avoid_opponents;
         let obstacles: Vec<Obstacle> = world
             .others(me.id)
+            .filter(|r| avoid_opponents || world.ours.iter().any(|o| o.id == r.id))
             .map(|r| Obstacle {
                 position: r.position,
                 radius: self.bodies.robot_radius,
@@ -1399,6 +1401,45 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn robots_steer_round_teammates_and_round_opponents_only_when_told_to() {
+        let profile = FieldProfile::Robocup97.profile();
+        let spot = LockerRoom::cmunited97().kickoff_positions("balanced", false)[3];
+        // Robot 3 stands 500 mm behind its kick-off spot with a robot half way there.
+        let start = spot - Vec2::new(500.0, 0.0);
+        let mut ours = LINEUP.to_vec();
+        ours[3] = start;
+        let in_the_way = RobotEstimate {
+            id: field::RobotId::new(field::TeamColor::Yellow, 0),
+            position: spot - Vec2::new(250.0, 0.0),
+            heading: None,
+            velocity: Vec2::zeros(),
+            confidence: 1.0,
+        };
+        let steers = |avoid_opponents: bool, teammate: bool| {
+            let mut model = world(Vec2::zeros(), &ours, tracking::Situation::default());
+            model.restart = Some(Restart::Kickoff { ours: false });
+            if teammate {
+                model.ours[4].position = in_the_way.position;
+            } else {
+                model.opponents.push(in_the_way);
+            }
+            let mut agreement = LockerRoom::cmunited97();
+            agreement.tactics.avoid_opponents = avoid_opponents;
+            let mut brain = CmunitedBrain::new(3, agreement, Ablations::NONE, &profile);
+            brain.decide(&model);
+            let thought = brain.thought().unwrap_or_default();
+            assert_eq!(thought.target, Some(spot));
+            thought.intermediate.is_some()
+        };
+        assert!(steers(true, false), "round an opponent, as in the paper");
+        assert!(!steers(false, false), "through an opponent");
+        assert!(
+            steers(true, true) && steers(false, true),
+            "round a teammate either way"
+        );
     }
 
     #[test]

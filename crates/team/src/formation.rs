@@ -86,6 +86,9 @@ pub struct Tactics {
     pub inactive_follow: [f64; 2],
     /// Within this distance of the ball the active robot stops avoiding obstacles, mm.
     pub near_ball: f64,
+    /// Opponents are obstacles too, as in the paper (false: robots steer round their
+    /// teammates only and drive through opponents).
+    pub avoid_opponents: bool,
     /// A pass aims this far ahead of the receiver (towards the goal), mm.
     pub pass_lead: f64,
     /// A robot without a kicker knocks a pass so that the ball reaches the receiver at
@@ -185,6 +188,7 @@ impl Default for Tactics {
             wrong_side_penalty: 536.0,
             inactive_follow: [0.288, 0.218],
             near_ball: 518.0,
+            avoid_opponents: true,
             pass_lead: 150.0,
             pass_arrival_speed: 0.0,
             pass_flight_cone: 0.0,
