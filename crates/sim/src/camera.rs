@@ -179,7 +179,7 @@ impl Renderer {
         }
         let normal = Normal::new(0.0, noise.sensor_sigma.max(0.0))
             .unwrap_or_else(|_| Normal::new(0.0, 0.0).expect("zero is valid"));
-        let noise_texture: Vec<i8> = (0..w * h * 6)
+        let noise_texture = (0..w * h * 6)
             .map(|_| normal.sample(&mut rng).round().clamp(-127.0, 127.0) as i8)
             .collect();
         Renderer {
@@ -567,15 +567,14 @@ impl Renderer {
 /// Appends `image + noise` to `out`, saturating at 0 and 255.
 #[inline(always)]
 fn add_noise(image: &[u8], noise: &[i8], out: &mut Vec<u8>) {
-    out.extend(image.iter().zip(noise).map(|(&p, &z)| noised(p, z)));
-}
-
-/// `p + z`, saturating at 0 and 255.
-#[inline(always)]
-fn noised(p: u8, z: i8) -> u8 {
-    // A signed saturating add around 128, which vectorises:
+    // Saturating u8 + i8 as a signed saturating add around 128, which vectorises:
     // clamp(p + z, 0, 255) = clamp((p - 128) + z, -128, 127) + 128.
-    (((p ^ 0x80) as i8).saturating_add(z) as u8) ^ 0x80
+    out.extend(
+        image
+            .iter()
+            .zip(noise)
+            .map(|(&p, &z)| (((p ^ 0x80) as i8).saturating_add(z) as u8) ^ 0x80),
+    );
 }
 
 /// [`add_noise`] compiled for AVX2 (32 bytes a step instead of SSE2's 16): the same
@@ -924,39 +923,6 @@ mod tests {
         }
     }
 
-    /// The plain way to make a frame: paint on a fresh copy of the scene with the plain
-    /// painter and the renderer's specks, drawing from `rng`; returns the clean painted
-    /// scene and the frame's slice of the noise texture.
-    fn plain_frame(
-        renderer: &mut Renderer,
-        state: &WorldState,
-        mut rng: ChaCha8Rng,
-    ) -> (CameraFrame, Vec<i8>) {
-        let mut plain = CameraFrame {
-            t: state.t,
-            width: renderer.calibration.width,
-            height: renderer.calibration.height,
-            rgb: renderer.background.clone(),
-        };
-        let mut sink = Vec::new();
-        for robot in &state.robots {
-            plain_paint_robot(renderer, &mut plain, robot);
-        }
-        let (ball, r) = (state.ball.position, renderer.ball_radius);
-        let colour = renderer.palette.ball;
-        let disc = |p: Vec2| (p - ball).norm() - r;
-        plain_paint(renderer, &mut plain, ball, r, disc, colour);
-        std::mem::swap(&mut renderer.rng, &mut rng);
-        renderer.paint_specks(&mut plain, &mut sink);
-        let n = plain.rgb.len();
-        let offset = renderer
-            .rng
-            .random_range(0..=(renderer.noise_texture.len() - n));
-        std::mem::swap(&mut renderer.rng, &mut rng);
-        let noise = renderer.noise_texture[offset..offset + n].to_vec();
-        (plain, noise)
-    }
-
     #[test]
     fn frames_are_the_static_scene_painted_and_noised_with_nothing_left_behind() {
         let profile = FieldProfile::Robocup97.profile();
@@ -965,13 +931,38 @@ mod tests {
             Renderer::new(&profile, Calibration::default(), CameraNoise::default(), 9);
         for k in 0..5 {
             let state = crate::scenes::random_scene(&profile, &mut rng, k as f64 / 30.0);
-            let before = renderer.rng.clone();
-            let (mut plain, noise) = plain_frame(&mut renderer, &state, before);
+            let mut reference_rng = renderer.rng.clone();
             let frame = renderer.render(&state).0;
             assert!(renderer.canvas == renderer.background, "frame {k}");
-            for (px, z) in plain.rgb.iter_mut().zip(noise) {
-                *px = px.saturating_add_signed(z);
+            // The plain way: paint on a fresh copy of the scene, add the noise in place.
+            let mut plain = CameraFrame {
+                rgb: renderer.background.clone(),
+                ..frame.clone()
+            };
+            let mut sink = Vec::new();
+            for robot in &state.robots {
+                plain_paint_robot(&renderer, &mut plain, robot);
             }
+            let (ball, r) = (state.ball.position, renderer.ball_radius);
+            let colour = renderer.palette.ball;
+            plain_paint(
+                &renderer,
+                &mut plain,
+                ball,
+                r,
+                |p| (p - ball).norm() - r,
+                colour,
+            );
+            std::mem::swap(&mut renderer.rng, &mut reference_rng);
+            renderer.paint_specks(&mut plain, &mut sink);
+            let n = plain.rgb.len();
+            let offset = renderer
+                .rng
+                .random_range(0..=(renderer.noise_texture.len() - n));
+            for (px, z) in plain.rgb.iter_mut().zip(&renderer.noise_texture[offset..]) {
+                *px = px.saturating_add_signed(*z);
+            }
+            std::mem::swap(&mut renderer.rng, &mut reference_rng);
             assert!(plain == frame, "frame {k}");
             assert!(Some(&frame) == renderer.last_frame());
             assert!(frame.rgb != renderer.background);

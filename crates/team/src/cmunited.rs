@@ -1081,10 +1081,16 @@ impl Brain for CmunitedBrain {
             let to_ball = b.position - pose.position;
             to_ball.y.atan2(to_ball.x)
         });
-        let avoid_opponents = self.tactics().avoid_opponents;
+        let opponents: &[RobotEstimate] = if self.tactics().avoid_opponents {
+            &world.opponents
+        } else {
+            &[]
+        };
         let obstacles: Vec<Obstacle> = world
-            .others(me.id)
-            .filter(|r| avoid_opponents || world.ours.iter().any(|o| o.id == r.id))
+            .ours
+            .iter()
+            .chain(opponents)
+            .filter(|r| r.id != me.id)
             .map(|r| Obstacle {
                 position: r.position,
                 radius: self.bodies.robot_radius,
